@@ -1,0 +1,84 @@
+//! The command line. The doc comments here are the `--help` text.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// Sizing of the electric machine and battery of P2 hybrid electric vehicles.
+///
+/// Exit codes: 0 success; 2 invalid input (a spec, cycle, flag or out dir that cannot be used;
+/// the message names the file, line and field); 3 infeasible (the powertrain cannot follow the
+/// cycle, no equivalence factor sustains charge, or a sizing target cannot be reached).
+/// Results go to the out dir and a short summary to stdout; progress and diagnostics to stderr.
+#[derive(Debug, Parser)]
+#[command(name = "hevsize", version, about, long_about)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Drive a vehicle over a cycle and report the trace and its totals.
+    Simulate(SimulateArgs),
+    /// Check a vehicle spec and print what was understood.
+    Validate(ValidateArgs),
+}
+
+/// Options every command that writes a report shares.
+#[derive(Debug, Args)]
+pub struct CommonArgs {
+    /// The vehicle spec (TOML).
+    #[arg(long, value_name = "FILE")]
+    pub vehicle: PathBuf,
+    /// Drive cycle: a built-in name (wltc_class3b, wltc_class3a) or a CSV file with
+    /// `time_s` and `speed_kmh` or `speed_m_s` columns (and optionally `phase`).
+    #[arg(long, value_name = "NAME|PATH", default_value = "wltc_class3b")]
+    pub cycle: String,
+    /// Out dir for the report [default: hevsize-out/<vehicle stem>/<command>/].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print the summary as JSON on stdout instead of the text summary.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress on stderr.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum EmsChoice {
+    /// The conventional vehicle: engine only, no EM, no battery mass.
+    IceOnly,
+    /// The hybrid under ECMS (paper eq. 8-10) with the spec's s policy.
+    Ecms,
+}
+
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub common: CommonArgs,
+    /// Energy manager.
+    #[arg(long, value_enum, default_value = "ecms")]
+    pub ems: EmsChoice,
+    /// A constant equivalence factor s instead of the spec's policy (ECMS only).
+    #[arg(long, value_name = "VALUE", conflicts_with = "tune_cs")]
+    pub s: Option<f64>,
+    /// Tune s (S_mid for the hysteresis policy) so the cycle ends at its starting SoC within the
+    /// WLTP balance criterion (ECMS only).
+    #[arg(long)]
+    pub tune_cs: bool,
+    /// Starting SoC, in the battery's SoC window [default: the spec's soc_initial].
+    #[arg(long, value_name = "X")]
+    pub soc_init: Option<f64>,
+    /// Count the steps the powertrain cannot meet instead of stopping at the first (exit 3).
+    #[arg(long)]
+    pub allow_misses: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct ValidateArgs {
+    /// The vehicle spec (TOML).
+    #[arg(long, value_name = "FILE")]
+    pub vehicle: PathBuf,
+}

@@ -1,0 +1,90 @@
+//! One file per command: each loads its inputs, calls the library and writes its report.
+
+pub mod simulate;
+pub mod validate;
+
+use std::path::{Path, PathBuf};
+
+use hevsize::cycle::{Cycle, CycleError};
+use hevsize::report::ReportError;
+use hevsize::sim::TraceMiss;
+use hevsize::spec::SpecError;
+use hevsize::vehicle::Vehicle;
+use hevsize::wltp::charge_sustaining::TuneError;
+
+use crate::cli::CommonArgs;
+
+/// What can end a command, and the exit code for each.
+#[derive(Debug, thiserror::Error)]
+pub enum Failure {
+    #[error(transparent)]
+    Spec(#[from] SpecError),
+    #[error("{0}")]
+    Cycle(#[from] CycleError),
+    #[error("{0}")]
+    Usage(String),
+    #[error(transparent)]
+    Report(#[from] ReportError),
+    #[error("{0}")]
+    Miss(#[from] TraceMiss),
+    #[error("{0}")]
+    Infeasible(String),
+}
+
+impl From<TuneError> for Failure {
+    fn from(e: TuneError) -> Self {
+        match e {
+            TuneError::Miss(m) => Failure::Miss(m),
+            other => Failure::Infeasible(other.to_string()),
+        }
+    }
+}
+
+impl Failure {
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Failure::Spec(_) | Failure::Cycle(_) | Failure::Usage(_) | Failure::Report(_) => 2,
+            Failure::Miss(_) | Failure::Infeasible(_) => 3,
+        }
+    }
+}
+
+/// The spec file's text and its vehicle.
+pub struct Loaded {
+    pub vehicle: Vehicle,
+    pub fingerprint: String,
+    pub cycle: Cycle,
+}
+
+pub fn load(common: &CommonArgs) -> Result<Loaded, Failure> {
+    let vehicle = hevsize::spec::load(&common.vehicle)?;
+    let bytes = std::fs::read(&common.vehicle).unwrap_or_default();
+    let cycle = Cycle::load(&common.cycle)?;
+    Ok(Loaded {
+        vehicle,
+        fingerprint: hevsize::report::fingerprint(&bytes),
+        cycle,
+    })
+}
+
+/// The out dir: the flag's, or `hevsize-out/<vehicle stem>/<command>/`.
+pub fn out_dir(common: &CommonArgs, command: &str) -> PathBuf {
+    common.out.clone().unwrap_or_else(|| {
+        let stem = common
+            .vehicle
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "vehicle".into());
+        Path::new("hevsize-out").join(stem).join(command)
+    })
+}
+
+/// Serialises a summary as TOML.
+pub fn to_toml<T: serde::Serialize>(value: &T) -> String {
+    toml::to_string(value).expect("summaries hold only finite numbers, strings and tables")
+}
+
+/// Serialises a summary as JSON.
+pub fn to_json<T: serde::Serialize>(value: &T) -> String {
+    serde_json::to_string_pretty(value).expect("summaries serialise")
+}

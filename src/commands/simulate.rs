@@ -1,0 +1,224 @@
+//! `hevsize simulate`: one vehicle over one cycle.
+
+use serde::Serialize;
+
+use hevsize::demand::Demand;
+use hevsize::ems::equivalence::SPolicy;
+use hevsize::report::summary::{PhaseSummary, SpanSummary, phase_summaries};
+use hevsize::report::{OutDir, trace::trace_csv};
+use hevsize::sim::{Manager, Options, Run, Start, simulate};
+use hevsize::wltp::charge_sustaining::{CsCheck, tune_s};
+
+use super::{Failure, load, out_dir, to_json, to_toml};
+use crate::cli::{EmsChoice, SimulateArgs};
+
+#[derive(Debug, Serialize)]
+struct Summary {
+    command: &'static str,
+    hevsize_version: &'static str,
+    input: Input,
+    result: SimResult,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    charge_sustaining: Option<CsCheck>,
+    cycle: SpanSummary,
+    phases: Vec<PhaseSummary>,
+}
+
+#[derive(Debug, Serialize)]
+struct Input {
+    vehicle_file: String,
+    spec_fingerprint: String,
+    vehicle_name: String,
+    cycle: String,
+    ems: &'static str,
+    s_policy: &'static str,
+    battery_mass_kg: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct SimResult {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    soc_initial: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    soc_final: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    s_tuner_evaluations: Option<usize>,
+    cycle_energy_kwh: f64,
+}
+
+/// The policy with its sustaining factor set to `s` (S_mid for the hysteresis policy).
+fn with_s(policy: SPolicy, s: f64) -> SPolicy {
+    match policy {
+        SPolicy::Constant(_) => SPolicy::Constant(s),
+        SPolicy::Hysteresis(h) => {
+            SPolicy::Hysteresis(hevsize::ems::equivalence::Hysteresis { s_mid: s, ..h })
+        }
+    }
+}
+
+pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
+    let loaded = load(&args.common)?;
+    let (vehicle, cycle) = (&loaded.vehicle, &loaded.cycle);
+    let drive = &vehicle.drive;
+    let battery = &drive.battery;
+    let ice_only = args.ems == EmsChoice::IceOnly;
+    if ice_only && (args.s.is_some() || args.tune_cs || args.soc_init.is_some()) {
+        return Err(Failure::Usage(
+            "--s, --tune-cs and --soc-init apply to --ems ecms only".into(),
+        ));
+    }
+    let soc = args.soc_init.unwrap_or(drive.soc_initial);
+    if !(soc >= battery.soc_min && soc <= battery.soc_max) {
+        return Err(Failure::Usage(format!(
+            "--soc-init {soc} is outside the battery's SoC window [{}, {}]",
+            battery.soc_min, battery.soc_max
+        )));
+    }
+    if let Some(s) = args.s
+        && !(s.is_finite() && s >= 0.0)
+    {
+        return Err(Failure::Usage(format!(
+            "--s {s}: the equivalence factor must be a number >= 0"
+        )));
+    }
+    let battery_mass_kg = if ice_only { 0.0 } else { battery.mass_kg() };
+    let demand = Demand::new(vehicle, cycle, battery_mass_kg);
+    let phases = cycle.phases.len();
+    let options = Options {
+        allow_misses: args.allow_misses,
+        keep_trace: true,
+    };
+    let mut policy = args.s.map(SPolicy::Constant).unwrap_or(drive.ecms.policy);
+    let start = Start {
+        soc,
+        level: policy.initial_level(soc),
+    };
+    let run_with = |p: SPolicy| -> Result<Run, Failure> {
+        let manager = if ice_only {
+            Manager::IceOnly
+        } else {
+            Manager::Ecms(p)
+        };
+        Ok(simulate(vehicle, &demand, phases, manager, start, options)?)
+    };
+    let mut evaluations = None;
+    let run = if args.tune_cs {
+        let quick = Options {
+            keep_trace: false,
+            ..options
+        };
+        let tuned = tune_s(
+            |s| {
+                simulate(
+                    vehicle,
+                    &demand,
+                    phases,
+                    Manager::Ecms(with_s(policy, s)),
+                    start,
+                    quick,
+                )
+            },
+            drive.ecms.s_search_min,
+            drive.ecms.s_search_max,
+            phases,
+        )?;
+        policy = with_s(policy, tuned.s);
+        evaluations = Some(tuned.evaluations);
+        run_with(policy)?
+    } else {
+        run_with(policy)?
+    };
+    let fuel = &vehicle.engine.fuel;
+    let sustaining_s = match policy {
+        SPolicy::Constant(s) => s,
+        SPolicy::Hysteresis(h) => h.s_mid,
+    };
+    let summary = Summary {
+        command: "simulate",
+        hevsize_version: env!("CARGO_PKG_VERSION"),
+        input: Input {
+            vehicle_file: args.common.vehicle.display().to_string(),
+            spec_fingerprint: loaded.fingerprint.clone(),
+            vehicle_name: vehicle.name.clone(),
+            cycle: cycle.name.clone(),
+            ems: if ice_only { "ice-only" } else { "ecms" },
+            s_policy: match (ice_only, policy) {
+                (true, _) => "none",
+                (false, SPolicy::Constant(_)) => "constant",
+                (false, SPolicy::Hysteresis(_)) => "soc_hysteresis",
+            },
+            battery_mass_kg,
+        },
+        result: SimResult {
+            soc_initial: (!ice_only).then_some(soc),
+            soc_final: (!ice_only).then_some(run.end.soc),
+            s: (!ice_only).then_some(sustaining_s),
+            s_tuner_evaluations: evaluations,
+            cycle_energy_kwh: demand.cycle_energy_j() / 3.6e6,
+        },
+        charge_sustaining: (!ice_only).then(|| CsCheck::of_run(&run, &demand, phases)),
+        cycle: SpanSummary::new(&run.totals, fuel),
+        phases: phase_summaries(cycle, &run, fuel),
+    };
+    let dir = out_dir(&args.common, "simulate");
+    let mut out = OutDir::create(&dir)?;
+    out.write("summary.toml", to_toml(&summary).as_bytes())?;
+    out.write("trace.csv", &trace_csv(cycle, [run.records.as_slice()]))?;
+    let files = out.commit()?;
+    if args.common.json {
+        println!("{}", to_json(&summary));
+        return Ok(());
+    }
+    let c = &summary.cycle;
+    println!(
+        "hevsize simulate: {} on {} ({})",
+        vehicle.name, cycle.name, summary.input.ems
+    );
+    println!(
+        "  distance {:.3} km, fuel {:.2} l/100 km, CO2 {:.1} g/km",
+        c.distance_km, c.fuel_l_100km, c.co2_g_km
+    );
+    if let (Some(s0), Some(s1), Some(s)) = (
+        summary.result.soc_initial,
+        summary.result.soc_final,
+        summary.result.s,
+    ) {
+        println!(
+            "  SoC {:.4} -> {:.4}, Delta E_REESS {:+.1} Wh, s = {:.4}",
+            s0, s1, c.electric_energy_change_wh, s
+        );
+    }
+    if let Some(cs) = &summary.charge_sustaining {
+        println!(
+            "  charge sustaining: {:.3} % of fuel energy (limit {:.1} %){}",
+            100.0 * cs.change_to_fuel,
+            100.0 * cs.balance_limit,
+            if cs.balanced {
+                ", balanced"
+            } else {
+                ", not balanced"
+            }
+        );
+    }
+    for p in &summary.phases {
+        println!(
+            "  {:<11} {:>7.3} km {:>6.2} l/100 km {:>6.1} g/km",
+            p.name, p.totals.distance_km, p.totals.fuel_l_100km, p.totals.co2_g_km
+        );
+    }
+    if c.trace_misses > 0 {
+        println!("  trace misses: {}", c.trace_misses);
+    }
+    println!("  energy balance error {:.2e}", c.energy_balance_error);
+    println!(
+        "  wrote {}",
+        files
+            .iter()
+            .map(|f| f.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    Ok(())
+}

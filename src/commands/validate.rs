@@ -1,0 +1,74 @@
+//! `hevsize validate`: check a spec and print what was understood.
+
+use hevsize::powertrain::RPM_TO_RAD_S;
+
+use super::Failure;
+use crate::cli::ValidateArgs;
+
+pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
+    let v = hevsize::spec::load(&args.vehicle)?;
+    let (b, m, e) = (&v.drive.battery, &v.drive.motor, &v.engine);
+    let peak_engine =
+        e.full_load_nm
+            .x()
+            .iter()
+            .zip(e.full_load_nm.y())
+            .fold(
+                (0.0, 0.0),
+                |acc, (w, t)| if *t > acc.1 { (*w, *t) } else { acc },
+            );
+    let max_power_kw = e
+        .full_load_nm
+        .x()
+        .iter()
+        .zip(e.full_load_nm.y())
+        .map(|(w, t)| w * t)
+        .fold(0.0, f64::max)
+        / 1e3;
+    println!("{}: valid ({})", args.vehicle.display(), v.name);
+    println!(
+        "  body       {:.0} kg, cd A {:.3} m2, k_r {}, wheel {} m",
+        v.body.mass_kg,
+        v.body.drag_coefficient * v.body.frontal_area_m2,
+        v.body.rolling_resistance,
+        v.body.wheel_radius_m
+    );
+    println!(
+        "  gearbox    {} gears {:?}, final drive {}",
+        v.transmission.gears(),
+        v.transmission.gear_ratios,
+        v.transmission.final_drive_ratio
+    );
+    println!(
+        "  engine     {:.0} N m at {:.0} rpm, {:.1} kW, idle {:.0} rpm",
+        peak_engine.1,
+        peak_engine.0 / RPM_TO_RAD_S,
+        max_power_kw,
+        e.idle_speed_rad_s / RPM_TO_RAD_S
+    );
+    println!(
+        "  EM         {:.1} N m to {:.0} rpm ({:.1} kW), {:.0} rpm max, best efficiency {:.1} %",
+        m.peak_torque_nm,
+        m.base_speed_rad_s / RPM_TO_RAD_S,
+        m.peak_power_w() / 1e3,
+        m.max_speed_rad_s / RPM_TO_RAD_S,
+        100.0 * m.max_efficiency()
+    );
+    println!(
+        "  battery    {}s{:.2}p, {:.1} V, {:.1} Ah, {:.2} kWh, {:.1} mOhm, {:.1} kg, SoC {}-{}",
+        b.cells_in_series,
+        b.cells_in_parallel,
+        b.nominal_voltage_v(),
+        b.capacity_ah(),
+        b.nominal_energy_wh() / 1e3,
+        b.resistance_ohm(true) * 1e3,
+        b.mass_kg(),
+        b.soc_min,
+        b.soc_max
+    );
+    println!(
+        "  ECMS       {} torque points, policy {:?}",
+        v.drive.ecms.torque_grid_points, v.drive.ecms.policy
+    );
+    Ok(())
+}

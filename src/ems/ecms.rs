@@ -1,0 +1,190 @@
+//! Equivalent consumption minimisation, paper eq. 8-10, for one step.
+//!
+//! At each step the controller tries a grid of EM torques across the EM envelope, with the
+//! engine giving the rest (`T_ICE = T_req - T_EM`, eq. 10), plus an engine-off candidate with K0
+//! open when the EM alone can meet the demand; when braking, the engine is off and the EM
+//! recovers what it and the battery can take, the friction brakes the rest. Each candidate must
+//! respect eq. 10 (engine full load, EM envelope, SoC window) and the battery's current and power
+//! limits (computed with the plant's eq. 7, so the plant never meets a current the controller did
+//! not allow). The candidate of least equivalent fuel flow wins:
+//!
+//! eq. 8: `m_f,eqv = m_f + s m_elec`,
+//! eq. 9: `m_elec = T_EM omega_EM / eta_EM^sign(T_EM) / (Q_lhv eta_ICE,max)`,
+//!
+//! with battery efficiencies taken as one in the controller (paper section 4.2).
+
+use super::Split;
+use crate::demand::{StepDemand, StepKind};
+use crate::powertrain::{battery::Battery, engine::Engine, motor::Motor};
+use crate::vehicle::EcmsSettings;
+
+/// A step the powertrain cannot deliver: the most shaft torque it could give.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shortfall {
+    pub available_nm: f64,
+}
+
+/// The ECMS for one vehicle.
+#[derive(Debug, Clone, Copy)]
+pub struct Ecms<'a> {
+    pub engine: &'a Engine,
+    pub motor: &'a Motor,
+    pub battery: &'a Battery,
+    pub settings: &'a EcmsSettings,
+    pub auxiliary_power_w: f64,
+}
+
+/// Paper eq. 9: the fuel flow (g/s) equivalent to an EM electrical power.
+#[inline]
+pub fn equivalent_fuel_rate_g_s(
+    em_electric_power_w: f64,
+    lower_heating_value_j_kg: f64,
+    ice_max_efficiency: f64,
+) -> f64 {
+    em_electric_power_w / (lower_heating_value_j_kg * 1e-3 * ice_max_efficiency)
+}
+
+/// Paper eq. 8: the equivalent fuel flow of a candidate.
+#[inline]
+pub fn equivalent_consumption_g_s(fuel_rate_g_s: f64, s: f64, electric_equivalent_g_s: f64) -> f64 {
+    fuel_rate_g_s + s * electric_equivalent_g_s
+}
+
+impl Ecms<'_> {
+    /// Whether the battery can supply (or take) the EM's electrical power plus the auxiliaries
+    /// for this step without leaving its current limits or its SoC window (eq. 10).
+    #[inline]
+    fn battery_allows(&self, ocv_v: f64, soc: f64, duration_s: f64, em_power_w: f64) -> bool {
+        let b = self.battery;
+        match b.current_at_ocv_a(ocv_v, em_power_w + self.auxiliary_power_w) {
+            Ok(i) => {
+                let next = b.soc_after(soc, i, duration_s);
+                b.current_allowed(i)
+                    && !(i > 0.0 && next < b.soc_min)
+                    && !(i < 0.0 && next > b.soc_max)
+            }
+            Err(_) => false,
+        }
+    }
+
+    /// The torque split of least equivalent consumption for a step starting at `soc`.
+    pub fn decide(&self, step: &StepDemand, soc: f64, s: f64) -> Result<Split, Shortfall> {
+        let off = Split {
+            engine_on: false,
+            engine_torque_nm: 0.0,
+            em_torque_nm: 0.0,
+        };
+        let t_req = step.shaft_torque_nm;
+        if step.kind == StepKind::Standstill || (step.kind == StepKind::Braking && t_req == 0.0) {
+            return Ok(off);
+        }
+        let w = step.shaft_speed_rad_s;
+        let ocv_v = self.battery.open_circuit_voltage_v(soc);
+        let dt = step.duration_s;
+        let lhv = self.engine.fuel.lower_heating_value_j_kg;
+        let eta_max = self.settings.ice_max_efficiency;
+        let em_max = self.motor.max_torque_nm(w);
+        let n = self.settings.torque_grid_points;
+        let mut best: Option<(f64, Split)> = None;
+        let mut consider = |cost: f64, split: Split| {
+            if best.is_none_or(|(c, _)| cost < c) {
+                best = Some((cost, split));
+            }
+        };
+
+        if step.kind == StepKind::Braking {
+            // Regeneration with K0 open: from the strongest the EM allows to none.
+            let t_lo = t_req.max(-em_max);
+            for k in 0..n {
+                let t_em = t_lo * (1.0 - k as f64 / (n - 1) as f64);
+                let p_em = self.motor.electric_power_w(w, t_em);
+                if t_em == 0.0 || self.battery_allows(ocv_v, soc, dt, p_em) {
+                    let cost = s * equivalent_fuel_rate_g_s(p_em, lhv, eta_max);
+                    consider(
+                        cost,
+                        Split {
+                            em_torque_nm: t_em,
+                            ..off
+                        },
+                    );
+                }
+            }
+            return Ok(best.map(|(_, split)| split).unwrap_or(off));
+        }
+
+        // Traction. Engine off, K0 open: the EM alone.
+        if t_req <= em_max {
+            let p_em = self.motor.electric_power_w(w, t_req);
+            if self.battery_allows(ocv_v, soc, dt, p_em) {
+                consider(
+                    s * equivalent_fuel_rate_g_s(p_em, lhv, eta_max),
+                    Split {
+                        em_torque_nm: t_req,
+                        ..off
+                    },
+                );
+            }
+        }
+        // Engine on, K0 closed: T_ICE = T_req - T_EM within the engine's full load.
+        let engine = self.engine;
+        let engine_runs = w >= engine.idle_speed_rad_s && w <= engine.max_speed_rad_s();
+        let ice_max = if engine_runs {
+            engine.max_torque_nm(w)
+        } else {
+            0.0
+        };
+        if engine_runs {
+            let row = engine.fuel_map_g_s.row_at(w);
+            let mut try_em = |t_em: f64| {
+                let t_ice = t_req - t_em;
+                if !(0.0..=ice_max).contains(&t_ice) || t_em.abs() > em_max {
+                    return;
+                }
+                let p_em = self.motor.electric_power_w(w, t_em);
+                if !self.battery_allows(ocv_v, soc, dt, p_em) {
+                    return;
+                }
+                let fuel = engine.fuel_rate_on_row_g_s(row, w, t_ice);
+                let cost = equivalent_consumption_g_s(
+                    fuel,
+                    s,
+                    equivalent_fuel_rate_g_s(p_em, lhv, eta_max),
+                );
+                consider(
+                    cost,
+                    Split {
+                        engine_on: true,
+                        engine_torque_nm: t_ice,
+                        em_torque_nm: t_em,
+                    },
+                );
+            };
+            for k in 0..n {
+                try_em(-em_max + 2.0 * em_max * k as f64 / (n - 1) as f64);
+            }
+            try_em(0.0);
+            try_em(t_req - ice_max);
+        }
+        best.map(|(_, split)| split).ok_or(Shortfall {
+            available_nm: ice_max + em_max,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn eq9_and_eq8_by_hand() {
+        // 10 kW electrical at Q_lhv 43 MJ/kg and eta 0.4: 10000 / (43000 * 0.4) = 0.5814 g/s
+        let m = equivalent_fuel_rate_g_s(10_000.0, 43e6, 0.4);
+        assert_relative_eq!(m, 0.581_395_3, epsilon = 1e-6);
+        assert_relative_eq!(
+            equivalent_consumption_g_s(1.0, 2.5, m),
+            1.0 + 2.5 * m,
+            epsilon = 1e-12
+        );
+    }
+}

@@ -1,0 +1,131 @@
+//! Policies for the equivalence factor `s` of paper eq. 8.
+//!
+//! - Constant: one `s` for the whole run (the power-based method tunes it for charge sustenance).
+//! - SoC hysteresis, paper Figure 8 (capacity-based method): `S_low` while the SoC is high, to
+//!   deplete; `S_mid` once the SoC falls below `SoC_max,1`, to sustain, back to `S_low` only above
+//!   `SoC_max,2`; `S_high` below `SoC_min,1`, to protect the battery, back to `S_mid` above
+//!   `SoC_min,2`. Thresholds are ordered `SoC_min,1 < SoC_min,2 <= SoC_max,1 < SoC_max,2`.
+
+/// The three levels of the hysteresis policy.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Level {
+    Low,
+    Mid,
+    High,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hysteresis {
+    pub s_low: f64,
+    pub s_mid: f64,
+    pub s_high: f64,
+    pub soc_min_1: f64,
+    pub soc_min_2: f64,
+    pub soc_max_1: f64,
+    pub soc_max_2: f64,
+}
+
+impl Hysteresis {
+    /// The level to start a run with at a SoC.
+    pub fn initial_level(&self, soc: f64) -> Level {
+        if soc >= self.soc_max_1 {
+            Level::Low
+        } else if soc >= self.soc_min_1 {
+            Level::Mid
+        } else {
+            Level::High
+        }
+    }
+
+    /// The level after seeing `soc` in level `level`.
+    pub fn next_level(&self, level: Level, soc: f64) -> Level {
+        match level {
+            Level::Low if soc < self.soc_min_1 => Level::High,
+            Level::Low if soc < self.soc_max_1 => Level::Mid,
+            Level::Mid if soc < self.soc_min_1 => Level::High,
+            Level::Mid if soc > self.soc_max_2 => Level::Low,
+            Level::High if soc > self.soc_min_2 => Level::Mid,
+            unchanged => unchanged,
+        }
+    }
+
+    pub fn s(&self, level: Level) -> f64 {
+        match level {
+            Level::Low => self.s_low,
+            Level::Mid => self.s_mid,
+            Level::High => self.s_high,
+        }
+    }
+}
+
+/// An `s` policy.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SPolicy {
+    Constant(f64),
+    Hysteresis(Hysteresis),
+}
+
+impl SPolicy {
+    pub fn initial_level(&self, soc: f64) -> Level {
+        match self {
+            SPolicy::Constant(_) => Level::Mid,
+            SPolicy::Hysteresis(h) => h.initial_level(soc),
+        }
+    }
+
+    /// The level and `s` for a step that starts at `soc` in `level`.
+    pub fn step(&self, level: Level, soc: f64) -> (Level, f64) {
+        match self {
+            SPolicy::Constant(s) => (level, *s),
+            SPolicy::Hysteresis(h) => {
+                let next = h.next_level(level, soc);
+                (next, h.s(next))
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fig8() -> Hysteresis {
+        Hysteresis {
+            s_low: 0.1,
+            s_mid: 2.5,
+            s_high: 10.0,
+            soc_min_1: 0.20,
+            soc_min_2: 0.22,
+            soc_max_1: 0.25,
+            soc_max_2: 0.27,
+        }
+    }
+
+    #[test]
+    fn hysteresis_walks_down_and_back_up() {
+        let p = SPolicy::Hysteresis(fig8());
+        let mut level = p.initial_level(0.95);
+        assert_eq!(level, Level::Low);
+        let mut seen = Vec::new();
+        for soc in [
+            0.9, 0.26, 0.249, 0.26, 0.27, 0.21, 0.199, 0.21, 0.221, 0.26, 0.271,
+        ] {
+            let (l, s) = p.step(level, soc);
+            level = l;
+            seen.push(s);
+        }
+        assert_eq!(
+            seen,
+            vec![0.1, 0.1, 2.5, 2.5, 2.5, 2.5, 10.0, 10.0, 2.5, 2.5, 0.1]
+        );
+    }
+
+    #[test]
+    fn constant_is_constant() {
+        let p = SPolicy::Constant(2.0);
+        let level = p.initial_level(0.1);
+        assert_eq!(p.step(level, 0.99).1, 2.0);
+        assert_eq!(p.step(level, 0.01).1, 2.0);
+    }
+}

@@ -1,0 +1,24 @@
+//! hevsize: sizing of the electric machine and the battery of P2 hybrid electric vehicles.
+//!
+//! Implements "A unified approach for capacity and power based sizing of electric machine and
+//! battery in P2 Hybrid Electric Vehicles" on a backward-facing simulation with an ECMS energy
+//! manager. The model's equations, with the paper's numbers:
+//!
+//! - eq. 6, open-circuit voltage: [`powertrain::battery::Battery::open_circuit_voltage_v`]
+//! - eq. 7, battery current: [`powertrain::battery::Battery::current_a`]
+//! - eq. 8-10, ECMS: [`ems::ecms`]
+//! - eq. 11, road load: [`powertrain::road::Body::tractive_force_n`]
+//!
+//! Data flows one way: spec → vehicle → demand → energy manager and plant (`sim`) → procedures.
+//! Nothing in the library prints, reads the clock or touches the terminal.
+
+pub mod cycle;
+pub mod demand;
+pub mod ems;
+pub mod powertrain;
+pub mod report;
+pub mod sim;
+pub mod spec;
+pub mod table;
+pub mod vehicle;
+pub mod wltp;

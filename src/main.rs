@@ -1,0 +1,46 @@
+//! The hevsize binary: parses the command line, runs a command, maps failures to exit codes.
+
+mod cli;
+mod commands;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+use commands::Failure;
+
+fn main() -> ExitCode {
+    let cli = cli::Cli::parse();
+    let result = match &cli.command {
+        cli::Command::Simulate(a) => commands::simulate::run(a),
+        cli::Command::Validate(a) => commands::validate::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(failure) => {
+            report(&failure);
+            ExitCode::from(failure.exit_code())
+        }
+    }
+}
+
+/// Prints a failure on stderr; spec errors with their source line and a caret.
+fn report(failure: &Failure) {
+    if let Failure::Spec(e) = failure
+        && let Some(span) = &e.span
+    {
+        let diagnostic = miette::MietteDiagnostic::new(e.to_string())
+            .with_code(if e.field.is_empty() {
+                "hevsize::spec".to_string()
+            } else {
+                format!("hevsize::spec::{}", e.field)
+            })
+            .with_label(miette::LabeledSpan::at(span.clone(), "here"));
+        let report = miette::Report::new(diagnostic).with_source_code(miette::NamedSource::new(
+            e.file.display().to_string(),
+            e.text.clone(),
+        ));
+        eprintln!("{report:?}");
+        return;
+    }
+    eprintln!("error: {failure}");
+}

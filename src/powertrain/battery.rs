@@ -1,0 +1,230 @@
+//! Traction battery: an open-circuit voltage source (paper eq. 6) behind a resistance that
+//! differs in charge and discharge, built from identical cells in series and parallel.
+//!
+//! The pack's parallel count may be fractional: the sizing pipelines sweep capacities
+//! continuously (as the paper's Table 4 does) and round to whole strings only in the pack design.
+
+/// One cell's data.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cell {
+    pub capacity_ah: f64,
+    pub nominal_voltage_v: f64,
+    /// V_0 of eq. 6: the open-circuit voltage when full.
+    pub full_voltage_v: f64,
+    /// beta of eq. 6.
+    pub ocv_beta: f64,
+    pub discharge_resistance_ohm: f64,
+    pub charge_resistance_ohm: f64,
+}
+
+/// Why a power cannot be drawn or stored.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PowerLimit {
+    /// More than V^2 / 4R: eq. 7 has no real solution.
+    BeyondMaximumPower { max_power_w: f64 },
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Battery {
+    pub cell: Cell,
+    pub cells_in_series: u32,
+    pub cells_in_parallel: f64,
+    pub soc_min: f64,
+    pub soc_max: f64,
+    /// C-rate limits: the largest current is the rate times the capacity in Ah.
+    pub max_discharge_c_rate: f64,
+    pub max_charge_c_rate: f64,
+    pub specific_energy_wh_kg: f64,
+}
+
+impl Battery {
+    pub fn capacity_ah(&self) -> f64 {
+        self.cell.capacity_ah * self.cells_in_parallel
+    }
+
+    pub fn capacity_c(&self) -> f64 {
+        self.capacity_ah() * 3600.0
+    }
+
+    pub fn nominal_voltage_v(&self) -> f64 {
+        self.cell.nominal_voltage_v * f64::from(self.cells_in_series)
+    }
+
+    /// Nominal energy: nominal voltage times capacity.
+    pub fn nominal_energy_wh(&self) -> f64 {
+        self.nominal_voltage_v() * self.capacity_ah()
+    }
+
+    /// Pack mass at the pack specific energy.
+    pub fn mass_kg(&self) -> f64 {
+        self.nominal_energy_wh() / self.specific_energy_wh_kg
+    }
+
+    /// Paper eq. 6: V = V_0 SoC / (1 - beta (1 - SoC)), for the pack.
+    pub fn open_circuit_voltage_v(&self, soc: f64) -> f64 {
+        let v0 = self.cell.full_voltage_v * f64::from(self.cells_in_series);
+        v0 * soc / (1.0 - self.cell.ocv_beta * (1.0 - soc))
+    }
+
+    /// Pack resistance for discharge (`true`) or charge.
+    pub fn resistance_ohm(&self, discharging: bool) -> f64 {
+        let r = if discharging {
+            self.cell.discharge_resistance_ohm
+        } else {
+            self.cell.charge_resistance_ohm
+        };
+        r * f64::from(self.cells_in_series) / self.cells_in_parallel
+    }
+
+    pub fn max_discharge_current_a(&self) -> f64 {
+        self.max_discharge_c_rate * self.capacity_ah()
+    }
+
+    pub fn max_charge_current_a(&self) -> f64 {
+        self.max_charge_c_rate * self.capacity_ah()
+    }
+
+    /// Paper eq. 7: the current for a terminal power `P` (positive when discharging),
+    /// I = (V - sqrt(V^2 - 4 R P)) / (2 R), with the charge or discharge resistance. A power
+    /// beyond V^2 / 4R is a limit, never a NaN.
+    #[inline]
+    pub fn current_a(&self, soc: f64, power_w: f64) -> Result<f64, PowerLimit> {
+        self.current_at_ocv_a(self.open_circuit_voltage_v(soc), power_w)
+    }
+
+    /// Eq. 7 at a known open-circuit voltage `v` (to evaluate many powers at one SoC).
+    #[inline]
+    pub fn current_at_ocv_a(&self, v: f64, power_w: f64) -> Result<f64, PowerLimit> {
+        let r = self.resistance_ohm(power_w > 0.0);
+        let disc = v * v - 4.0 * r * power_w;
+        if disc < 0.0 {
+            return Err(PowerLimit::BeyondMaximumPower {
+                max_power_w: v * v / (4.0 * r),
+            });
+        }
+        // (V - sqrt(D)) / 2R, in the form that stays exact for small powers.
+        Ok(2.0 * power_w / (v + disc.sqrt()))
+    }
+
+    /// Terminal voltage at a current.
+    pub fn terminal_voltage_v(&self, soc: f64, current_a: f64) -> f64 {
+        self.open_circuit_voltage_v(soc) - self.resistance_ohm(current_a > 0.0) * current_a
+    }
+
+    /// Whether a current is inside the C-rate limits.
+    #[inline]
+    pub fn current_allowed(&self, current_a: f64) -> bool {
+        current_a <= self.max_discharge_current_a() && -current_a <= self.max_charge_current_a()
+    }
+
+    /// SoC after a current for a time (coulomb counting).
+    #[inline]
+    pub fn soc_after(&self, soc: f64, current_a: f64, duration_s: f64) -> f64 {
+        soc - current_a * duration_s / self.capacity_c()
+    }
+
+    /// The same battery with another parallel count (capacity).
+    pub fn with_parallel(&self, cells_in_parallel: f64) -> Self {
+        Self {
+            cells_in_parallel,
+            ..self.clone()
+        }
+    }
+
+    /// Cells in series for a pack voltage: the fewest whose nominal voltage reaches it.
+    pub fn series_for_voltage(cell: &Cell, pack_voltage_v: f64) -> u32 {
+        (pack_voltage_v / cell.nominal_voltage_v - 1e-9)
+            .ceil()
+            .max(1.0) as u32
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn mhev() -> Battery {
+        Battery {
+            cell: Cell {
+                capacity_ah: 5.0,
+                nominal_voltage_v: 3.7,
+                full_voltage_v: 4.1,
+                ocv_beta: 0.9,
+                discharge_resistance_ohm: 0.01 * 10.0 / 13.0,
+                charge_resistance_ohm: 0.012 * 10.0 / 13.0,
+            },
+            cells_in_series: 13,
+            cells_in_parallel: 10.0,
+            soc_min: 0.3,
+            soc_max: 0.8,
+            max_discharge_c_rate: 15.0,
+            max_charge_c_rate: 10.0,
+            specific_energy_wh_kg: 113.0,
+        }
+    }
+
+    #[test]
+    fn ocv_eq6_at_known_points() {
+        let b = mhev();
+        let v0 = 4.1 * 13.0;
+        assert_relative_eq!(b.open_circuit_voltage_v(1.0), v0);
+        // SoC 0.5, beta 0.9: 0.5 / (1 - 0.45) = 0.909091
+        assert_relative_eq!(
+            b.open_circuit_voltage_v(0.5),
+            v0 * 0.5 / 0.55,
+            epsilon = 1e-12
+        );
+        assert_relative_eq!(
+            b.open_circuit_voltage_v(0.2),
+            v0 * 0.2 / 0.28,
+            epsilon = 1e-12
+        );
+    }
+
+    #[test]
+    fn current_eq7_by_hand() {
+        let b = mhev();
+        let v = b.open_circuit_voltage_v(0.5);
+        let r = 0.01;
+        let p = 20_000.0;
+        let expect = (v - (v * v - 4.0 * r * p).sqrt()) / (2.0 * r);
+        assert_relative_eq!(b.current_a(0.5, p).unwrap(), expect, epsilon = 1e-9);
+        // charging uses the charge resistance, 12 mOhm
+        let rc = 0.012;
+        let expect = (v - (v * v + 4.0 * rc * p).sqrt()) / (2.0 * rc);
+        assert_relative_eq!(b.current_a(0.5, -p).unwrap(), expect, epsilon = 1e-9);
+        // and reproduces the power: V I - R I^2 = P
+        let i = b.current_a(0.5, p).unwrap();
+        assert_relative_eq!(v * i - r * i * i, p, epsilon = 1e-6);
+        assert_eq!(b.current_a(0.5, 0.0).unwrap(), 0.0);
+    }
+
+    #[test]
+    fn beyond_v2_over_4r_is_a_limit() {
+        let b = mhev();
+        let v = b.open_circuit_voltage_v(0.5);
+        let p_max = v * v / (4.0 * 0.01);
+        assert!(b.current_a(0.5, 0.999 * p_max).is_ok());
+        match b.current_a(0.5, 1.001 * p_max) {
+            Err(PowerLimit::BeyondMaximumPower { max_power_w }) => {
+                assert_relative_eq!(max_power_w, p_max, epsilon = 1e-6)
+            }
+            other => panic!("expected a limit, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn pack_from_cells_table7() {
+        let b = mhev();
+        assert_eq!(Battery::series_for_voltage(&b.cell, 48.0), 13);
+        assert_eq!(Battery::series_for_voltage(&b.cell, 350.0), 95);
+        assert_relative_eq!(b.nominal_voltage_v(), 48.1, epsilon = 1e-9);
+        assert_relative_eq!(b.nominal_energy_wh(), 2405.0, epsilon = 1e-9);
+        assert_relative_eq!(b.mass_kg(), 21.28, epsilon = 0.01);
+        assert_relative_eq!(b.resistance_ohm(true), 0.01, epsilon = 1e-12);
+        assert_relative_eq!(b.max_discharge_current_a(), 750.0);
+        // 1 A for 3600 s from a 50 Ah pack: 2 % of SoC
+        assert_relative_eq!(b.soc_after(0.5, 1.0, 3600.0), 0.48, epsilon = 1e-12);
+    }
+}

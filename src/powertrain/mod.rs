@@ -1,0 +1,11 @@
+//! The P2 powertrain's components, one a file. Each holds its parameters in SI units
+//! (rad/s, N m, W, J, A, V, kg) and computes its own physics; none knows of the others.
+
+pub mod battery;
+pub mod engine;
+pub mod motor;
+pub mod road;
+pub mod transmission;
+
+/// rpm to rad/s.
+pub const RPM_TO_RAD_S: f64 = std::f64::consts::PI / 30.0;

@@ -1,0 +1,264 @@
+//! One- and two-dimensional lookup tables on rectilinear, strictly increasing axes.
+//!
+//! Interpolation is linear (bilinear in 2-D) and clamped: a query outside an axis takes the value
+//! at the nearest end of that axis, so a result always lies within the table's values. Axes and
+//! value shapes are checked once, when a table is built.
+
+use nalgebra::DMatrix;
+
+/// Why a table could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TableError {
+    #[error("axis needs at least 2 points, found {0}")]
+    TooShort(usize),
+    #[error(
+        "axis must be strictly increasing, but point {index} ({value}) is not above the one before it"
+    )]
+    NotIncreasing { index: usize, value: f64 },
+    #[error("value {index} is not a finite number")]
+    NotFinite { index: usize },
+    #[error("expected {expected} values, found {found}")]
+    Shape { expected: usize, found: usize },
+}
+
+fn check_axis(axis: &[f64]) -> Result<(), TableError> {
+    if axis.len() < 2 {
+        return Err(TableError::TooShort(axis.len()));
+    }
+    if let Some(index) = axis.iter().position(|x| !x.is_finite()) {
+        return Err(TableError::NotFinite { index });
+    }
+    if let Some(index) = (1..axis.len()).find(|&i| axis[i] <= axis[i - 1]) {
+        return Err(TableError::NotIncreasing {
+            index,
+            value: axis[index],
+        });
+    }
+    Ok(())
+}
+
+fn check_values(values: &[f64]) -> Result<(), TableError> {
+    match values.iter().position(|x| !x.is_finite()) {
+        Some(index) => Err(TableError::NotFinite { index }),
+        None => Ok(()),
+    }
+}
+
+/// Position of `x` on `axis`: the lower node index and the weight of the upper node, in [0, 1].
+#[inline]
+pub fn locate(axis: &[f64], x: f64) -> (usize, f64) {
+    let last = axis.len() - 1;
+    if x <= axis[0] || x.is_nan() {
+        return (0, 0.0);
+    }
+    if x >= axis[last] {
+        return (last - 1, 1.0);
+    }
+    // partition_point: first node strictly above x; x lies in [axis[i], axis[i + 1]).
+    let i = axis.partition_point(|&a| a <= x) - 1;
+    (i, (x - axis[i]) / (axis[i + 1] - axis[i]))
+}
+
+/// y(x) by linear interpolation, clamped at both ends.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table1 {
+    x: Vec<f64>,
+    y: Vec<f64>,
+}
+
+impl Table1 {
+    pub fn new(x: Vec<f64>, y: Vec<f64>) -> Result<Self, TableError> {
+        check_axis(&x)?;
+        if y.len() != x.len() {
+            return Err(TableError::Shape {
+                expected: x.len(),
+                found: y.len(),
+            });
+        }
+        check_values(&y)?;
+        Ok(Self { x, y })
+    }
+
+    pub fn x(&self) -> &[f64] {
+        &self.x
+    }
+
+    pub fn y(&self) -> &[f64] {
+        &self.y
+    }
+
+    #[inline]
+    pub fn eval(&self, x: f64) -> f64 {
+        let (i, w) = locate(&self.x, x);
+        self.y[i] + w * (self.y[i + 1] - self.y[i])
+    }
+
+    /// The same curve with every value multiplied by `factor`.
+    pub fn scaled_values(&self, factor: f64) -> Self {
+        Self {
+            x: self.x.clone(),
+            y: self.y.iter().map(|v| v * factor).collect(),
+        }
+    }
+
+    /// The same curve with every axis point multiplied by `factor` (> 0).
+    pub fn scaled_axis(&self, factor: f64) -> Self {
+        Self {
+            x: self.x.iter().map(|v| v * factor).collect(),
+            y: self.y.clone(),
+        }
+    }
+}
+
+/// z(x, y) by bilinear interpolation on a rectilinear grid, clamped on both axes.
+/// Rows follow `x`, columns follow `y`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table2 {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    z: DMatrix<f64>,
+}
+
+impl Table2 {
+    /// `rows[i][j]` is the value at `(x[i], y[j])`.
+    pub fn new(x: Vec<f64>, y: Vec<f64>, rows: &[Vec<f64>]) -> Result<Self, TableError> {
+        check_axis(&x)?;
+        check_axis(&y)?;
+        if rows.len() != x.len() {
+            return Err(TableError::Shape {
+                expected: x.len(),
+                found: rows.len(),
+            });
+        }
+        for row in rows {
+            if row.len() != y.len() {
+                return Err(TableError::Shape {
+                    expected: y.len(),
+                    found: row.len(),
+                });
+            }
+            check_values(row)?;
+        }
+        let z = DMatrix::from_fn(x.len(), y.len(), |i, j| rows[i][j]);
+        Ok(Self { x, y, z })
+    }
+
+    pub fn x(&self) -> &[f64] {
+        &self.x
+    }
+
+    pub fn y(&self) -> &[f64] {
+        &self.y
+    }
+
+    pub fn values(&self) -> &DMatrix<f64> {
+        &self.z
+    }
+
+    #[inline]
+    pub fn eval(&self, x: f64, y: f64) -> f64 {
+        self.eval_row(self.row_at(x), y)
+    }
+
+    /// The interpolation weights along `x`, to evaluate many `y` at one `x` cheaply.
+    #[inline]
+    pub fn row_at(&self, x: f64) -> (usize, f64) {
+        locate(&self.x, x)
+    }
+
+    /// z at the `x` position given by [`Table2::row_at`] and at `y`.
+    #[inline]
+    pub fn eval_row(&self, (i, wx): (usize, f64), y: f64) -> f64 {
+        let (j, wy) = locate(&self.y, y);
+        let z00 = self.z[(i, j)];
+        let z01 = self.z[(i, j + 1)];
+        let z10 = self.z[(i + 1, j)];
+        let z11 = self.z[(i + 1, j + 1)];
+        let lo = z00 + wy * (z01 - z00);
+        let hi = z10 + wy * (z11 - z10);
+        lo + wx * (hi - lo)
+    }
+
+    /// The largest value of the table.
+    pub fn max_value(&self) -> f64 {
+        self.z.max()
+    }
+
+    /// The same map with the `y` axis multiplied by `y_factor` and the values by `z_factor`.
+    pub fn scaled(&self, y_factor: f64, z_factor: f64) -> Self {
+        Self {
+            x: self.x.clone(),
+            y: self.y.iter().map(|v| v * y_factor).collect(),
+            z: &self.z * z_factor,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn one_d_exact_at_nodes_linear_between_clamped_outside() {
+        let t = Table1::new(vec![0.0, 1.0, 3.0], vec![10.0, 20.0, 0.0]).unwrap();
+        assert_eq!(t.eval(0.0), 10.0);
+        assert_eq!(t.eval(1.0), 20.0);
+        assert_eq!(t.eval(3.0), 0.0);
+        assert_relative_eq!(t.eval(0.25), 12.5);
+        assert_relative_eq!(t.eval(2.0), 10.0);
+        assert_eq!(t.eval(-5.0), 10.0);
+        assert_eq!(t.eval(9.0), 0.0);
+    }
+
+    #[test]
+    fn two_d_bilinear_by_hand() {
+        let t = Table2::new(
+            vec![1000.0, 2000.0],
+            vec![0.0, 100.0, 200.0],
+            &[vec![1.0, 2.0, 4.0], vec![3.0, 5.0, 9.0]],
+        )
+        .unwrap();
+        assert_eq!(t.eval(1000.0, 100.0), 2.0);
+        assert_eq!(t.eval(2000.0, 200.0), 9.0);
+        // midpoint of the cell (1000..2000) x (100..200): mean of 2, 4, 5, 9
+        assert_relative_eq!(t.eval(1500.0, 150.0), 5.0);
+        // a quarter along x, on the node y = 0: 1 + 0.25 * (3 - 1)
+        assert_relative_eq!(t.eval(1250.0, 0.0), 1.5);
+        assert_eq!(t.eval(500.0, -10.0), 1.0);
+        assert_eq!(t.eval(9000.0, 900.0), 9.0);
+    }
+
+    #[test]
+    fn bad_axes_and_shapes_are_refused() {
+        assert_eq!(
+            Table1::new(vec![0.0], vec![1.0]),
+            Err(TableError::TooShort(1))
+        );
+        assert_eq!(
+            Table1::new(vec![0.0, 2.0, 2.0], vec![1.0, 2.0, 3.0]),
+            Err(TableError::NotIncreasing {
+                index: 2,
+                value: 2.0
+            })
+        );
+        assert_eq!(
+            Table1::new(vec![0.0, 1.0], vec![1.0]),
+            Err(TableError::Shape {
+                expected: 2,
+                found: 1
+            })
+        );
+        assert_eq!(
+            Table2::new(vec![0.0, 1.0], vec![0.0, 1.0], &[vec![1.0, 2.0], vec![1.0]]),
+            Err(TableError::Shape {
+                expected: 2,
+                found: 1
+            })
+        );
+        assert_eq!(
+            Table1::new(vec![0.0, 1.0], vec![1.0, f64::NAN]),
+            Err(TableError::NotFinite { index: 1 })
+        );
+    }
+}

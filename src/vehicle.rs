@@ -1,0 +1,64 @@
+//! A checked vehicle: the components in SI units, as `spec` builds them.
+
+use crate::ems::equivalence::SPolicy;
+use crate::powertrain::{
+    battery::Battery, engine::Engine, motor::Motor, road::Body, transmission::Transmission,
+};
+
+/// The electrical consumers other than the traction drive.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Auxiliary {
+    /// Electrical power of the on-board consumers.
+    pub power_w: f64,
+    /// The ICE-only vehicle's alternator: mechanical to electrical efficiency.
+    pub alternator_efficiency: f64,
+}
+
+/// ECMS settings (paper eq. 8-10).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EcmsSettings {
+    /// EM torque candidates per step, across the EM's torque envelope.
+    pub torque_grid_points: usize,
+    /// eta_ICE,max of eq. 9.
+    pub ice_max_efficiency: f64,
+    pub policy: SPolicy,
+    /// The range the charge-sustaining tuner searches for `s`.
+    pub s_search_min: f64,
+    pub s_search_max: f64,
+}
+
+/// The hybrid's electric drive: machine, battery and their controller.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ElectricDrive {
+    pub motor: Motor,
+    pub battery: Battery,
+    pub ecms: EcmsSettings,
+    /// SoC at the start of a run unless told otherwise.
+    pub soc_initial: f64,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vehicle {
+    pub name: String,
+    pub body: Body,
+    pub transmission: Transmission,
+    pub engine: Engine,
+    pub auxiliary: Auxiliary,
+    pub drive: ElectricDrive,
+}
+
+impl Vehicle {
+    /// The same vehicle with another battery.
+    pub fn with_battery(&self, battery: Battery) -> Self {
+        let mut v = self.clone();
+        v.drive.battery = battery;
+        v
+    }
+
+    /// The same vehicle with another electric machine.
+    pub fn with_motor(&self, motor: Motor) -> Self {
+        let mut v = self.clone();
+        v.drive.motor = motor;
+        v
+    }
+}
