@@ -1,1 +1,53 @@
-fn main() {}
+//! One ECMS WLTC class 3b run on each shipped vehicle, with the spec's default torque grid.
+
+use std::path::Path;
+
+use hevsize::cycle::Cycle;
+use hevsize::demand::Demand;
+use hevsize::sim::{Manager, Options, Start, simulate};
+use hevsize::vehicle::Vehicle;
+
+fn main() {
+    divan::main();
+}
+
+fn setup(file: &str) -> (Vehicle, Cycle, Demand) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("vehicles")
+        .join(file);
+    let vehicle = hevsize::spec::load(&path).expect("shipped vehicle loads");
+    let cycle = Cycle::wltc_class3b();
+    let demand = Demand::new(&vehicle, &cycle, vehicle.drive.battery.mass_kg());
+    (vehicle, cycle, demand)
+}
+
+fn run(file: &str, bencher: divan::Bencher) {
+    let (vehicle, cycle, demand) = setup(file);
+    let policy = vehicle.drive.ecms.policy;
+    let soc = vehicle.drive.soc_initial;
+    let start = Start {
+        soc,
+        level: policy.initial_level(soc),
+    };
+    bencher.bench(|| {
+        simulate(
+            &vehicle,
+            &demand,
+            cycle.phases.len(),
+            Manager::Ecms(policy),
+            start,
+            Options::default(),
+        )
+        .expect("runs")
+    });
+}
+
+#[divan::bench]
+fn ecms_wltc_p2_mhev(bencher: divan::Bencher) {
+    run("p2_mhev.toml", bencher);
+}
+
+#[divan::bench]
+fn ecms_wltc_p2_phev(bencher: divan::Bencher) {
+    run("p2_phev.toml", bencher);
+}

@@ -647,10 +647,7 @@ type MapAxesAndRows = (Vec<f64>, Vec<f64>, Vec<Vec<f64>>);
 
 /// A fuel map CSV: `#` comments, a header `speed_rpm,<torque 1>,<torque 2>,...` (N m), then one
 /// row per speed (rpm) of fuel flows (g/s). The path is relative to the spec file.
-fn read_fuel_map_csv(
-    c: &Ctx,
-    name: &str,
-) -> Result<MapAxesAndRows, SpecError> {
+fn read_fuel_map_csv(c: &Ctx, name: &str) -> Result<MapAxesAndRows, SpecError> {
     let path = c.file.parent().unwrap_or(Path::new(".")).join(name);
     let field = "engine.fuel_map.csv";
     let text = std::fs::read_to_string(&path)

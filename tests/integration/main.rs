@@ -1,0 +1,4 @@
+//! Integration tests of the hevsize binary and library, one module per area.
+
+mod bad_input;
+mod simulate;
