@@ -23,6 +23,10 @@ pub enum Command {
     Simulate(SimulateArgs),
     /// Check a vehicle spec and print what was understood.
     Validate(ValidateArgs),
+    /// Power-based sizing of a mild hybrid (paper Figure 3): the EM from the braking energy it
+    /// recovers (eq. 13), the battery from its peak currents (eq. 15-16) and C-rates, checked by
+    /// charge-sustaining ECMS runs.
+    Power(PowerArgs),
 }
 
 /// Options every command that writes a report shares.
@@ -81,4 +85,44 @@ pub struct ValidateArgs {
     /// The vehicle spec (TOML).
     #[arg(long, value_name = "FILE")]
     pub vehicle: PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub struct PowerArgs {
+    #[command(flatten)]
+    pub common: CommonArgs,
+    /// Share of the cycle's braking energy the EM must recover, in (0, 1].
+    #[arg(long, value_name = "SHARE", default_value_t = 0.9)]
+    pub target_recovery: f64,
+    /// Skip the choice: size the battery and validate for an EM of this maximum power (with
+    /// --em-base-speed-rpm).
+    #[arg(long, value_name = "KW", requires = "em_base_speed_rpm")]
+    pub em_power_kw: Option<f64>,
+    /// Skip the choice: the EM's base speed (with --em-power-kw).
+    #[arg(long, value_name = "RPM", requires = "em_power_kw")]
+    pub em_base_speed_rpm: Option<f64>,
+    /// EM efficiency for the battery currents of eq. 15-16 [default: the EM map's motoring
+    /// efficiency at its rated point].
+    #[arg(long, value_name = "ETA")]
+    pub em_efficiency: Option<f64>,
+    /// Maximum-power grid of the recovery map: from this step to --power-max-kw, in steps of it.
+    #[arg(long, value_name = "KW", default_value_t = 1.0)]
+    pub power_step_kw: f64,
+    #[arg(long, value_name = "KW", default_value_t = 60.0)]
+    pub power_max_kw: f64,
+    /// Base-speed grid of the recovery map.
+    #[arg(long, value_name = "RPM", default_value_t = 500.0)]
+    pub speed_min_rpm: f64,
+    #[arg(long, value_name = "RPM", default_value_t = 6000.0)]
+    pub speed_max_rpm: f64,
+    #[arg(long, value_name = "RPM", default_value_t = 100.0)]
+    pub speed_step_rpm: f64,
+    /// EM powers of the validation sweep, at the chosen base speed (the chosen power is added).
+    #[arg(
+        long,
+        value_name = "KW,...",
+        value_delimiter = ',',
+        default_value = "5,10,15,20,25,30,35,40"
+    )]
+    pub validate_kw: Vec<f64>,
 }

@@ -18,6 +18,7 @@ pub mod ems;
 pub mod powertrain;
 pub mod report;
 pub mod sim;
+pub mod sizing;
 pub mod spec;
 pub mod table;
 pub mod vehicle;

@@ -13,6 +13,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         cli::Command::Simulate(a) => commands::simulate::run(a),
         cli::Command::Validate(a) => commands::validate::run(a),
+        cli::Command::Power(a) => commands::power::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -110,6 +110,8 @@ pub struct Totals {
     pub wheel_braking_j: f64,
     pub em_motoring_mech_j: f64,
     pub em_generating_mech_j: f64,
+    /// The part of `em_generating_mech_j` recovered while braking.
+    pub em_regen_mech_j: f64,
     pub em_electric_in_j: f64,
     pub em_electric_out_j: f64,
     pub losses: Losses,
@@ -128,6 +130,7 @@ impl Totals {
         self.wheel_braking_j += o.wheel_braking_j;
         self.em_motoring_mech_j += o.em_motoring_mech_j;
         self.em_generating_mech_j += o.em_generating_mech_j;
+        self.em_regen_mech_j += o.em_regen_mech_j;
         self.em_electric_in_j += o.em_electric_in_j;
         self.em_electric_out_j += o.em_electric_out_j;
         self.losses.add(&o.losses);
@@ -467,6 +470,9 @@ fn hybrid_step(
         t.em_motoring_mech_j = em_mech_j;
     } else {
         t.em_generating_mech_j = -em_mech_j;
+        if step.kind == StepKind::Braking {
+            t.em_regen_mech_j = -em_mech_j;
+        }
     }
     if em_power_w >= 0.0 {
         t.em_electric_in_j = em_power_w * dt;

@@ -3,6 +3,7 @@
 //! A run's files are written into a temporary directory beside the out dir and moved into place
 //! only when all of them are written, so a failed run leaves any earlier report as it was.
 
+pub mod plot;
 pub mod summary;
 pub mod trace;
 
