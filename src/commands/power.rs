@@ -106,10 +106,10 @@ fn check_args(a: &PowerArgs) -> Result<(), Failure> {
             return bad(flag, v, "> 0");
         }
     }
-    if !(a.power_max_kw >= a.power_step_kw) {
+    if a.power_max_kw.is_nan() || a.power_max_kw < a.power_step_kw {
         return bad("power-max-kw", a.power_max_kw, "at least --power-step-kw");
     }
-    if !(a.speed_max_rpm >= a.speed_min_rpm) {
+    if a.speed_max_rpm.is_nan() || a.speed_max_rpm < a.speed_min_rpm {
         return bad("speed-max-rpm", a.speed_max_rpm, "at least --speed-min-rpm");
     }
     if let Some(&p) = a.validate_kw.iter().find(|p| !(p.is_finite() && **p > 0.0)) {
