@@ -1,4 +1,5 @@
 //! Integration tests of the hevsize binary and library, one module per area.
 
 mod bad_input;
+mod power;
 mod simulate;

@@ -1,0 +1,36 @@
+//! Whole commands end to end, as a user runs them: the release binary on a shipped vehicle.
+
+use std::process::Command;
+
+fn main() {
+    divan::main();
+}
+
+fn run(args: &[&str]) {
+    let out = std::env::temp_dir().join(format!("hevsize-bench-{}", std::process::id()));
+    let vehicles = concat!(env!("CARGO_MANIFEST_DIR"), "/vehicles/");
+    let status = Command::new(env!("CARGO_BIN_EXE_hevsize"))
+        .args(args.iter().map(|a| a.replace("{vehicles}", vehicles)))
+        .arg("--quiet")
+        .arg("--out")
+        .arg(&out)
+        .stdout(std::process::Stdio::null())
+        .status()
+        .expect("the binary runs");
+    assert!(status.success());
+}
+
+#[divan::bench(sample_count = 20)]
+fn power_p2_mhev() {
+    run(&["power", "--vehicle", "{vehicles}p2_mhev.toml"]);
+}
+
+#[divan::bench(sample_count = 20)]
+fn simulate_tune_cs_p2_mhev() {
+    run(&[
+        "simulate",
+        "--tune-cs",
+        "--vehicle",
+        "{vehicles}p2_mhev.toml",
+    ]);
+}
