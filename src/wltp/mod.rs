@@ -1,4 +1,6 @@
-//! WLTP procedures built from whole simulations (GTR 15 Annex 8): charge-sustaining criteria and
-//! the search for a sustaining equivalence factor.
+//! WLTP procedures and formulas (GTR 15 Annex 8): charge-sustaining criteria and the search for a
+//! sustaining equivalence factor, utility factors, and the OVC-HEV result formulas.
 
 pub mod charge_sustaining;
+pub mod ovc;
+pub mod utility_factor;
