@@ -66,7 +66,12 @@ pub struct SimulateArgs {
     #[arg(long, value_enum, default_value = "ecms")]
     pub ems: EmsChoice,
     /// A constant equivalence factor s instead of the spec's policy (ECMS only).
-    #[arg(long, value_name = "VALUE", conflicts_with = "tune_cs")]
+    #[arg(
+        long,
+        value_name = "VALUE",
+        conflicts_with = "tune_cs",
+        allow_negative_numbers = true
+    )]
     pub s: Option<f64>,
     /// Tune s (S_mid for the hysteresis policy) so the cycle ends at its starting SoC within the
     /// WLTP balance criterion (ECMS only).

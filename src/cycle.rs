@@ -115,6 +115,12 @@ impl Cycle {
         for (i, h) in headers.iter().enumerate() {
             match h {
                 "time_s" => time_col = Some(i),
+                "speed_kmh" | "speed_m_s" if speed_col.is_some() => {
+                    return Err(err(
+                        hline,
+                        "two speed columns: give one of speed_kmh and speed_m_s".into(),
+                    ));
+                }
                 "speed_kmh" => speed_col = Some((i, 1.0 / 3.6)),
                 "speed_m_s" => speed_col = Some((i, 1.0)),
                 "phase" => phase_col = Some(i),

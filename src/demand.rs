@@ -1,6 +1,7 @@
 //! What the cycle asks of the powertrain at every step, computed once per vehicle mass:
 //! the wheel force (paper eq. 11), the gear, and the speed and torque at the shaft between K0
-//! and the torque converter, where the engine (K0 closed) and the EM act (P2).
+//! and the torque converter, where the engine (K0 closed) and the EM act (P2). Gears follow the
+//! transmission's rule on [`shaft_full_load_nm`].
 //!
 //! Each step uses its mean speed and its acceleration (the WLTP cycle-energy convention).
 
@@ -40,6 +41,15 @@ pub struct StepDemand {
     pub shaft_speed_rad_s: f64,
     /// Torque the pump needs: zero when the converter is open.
     pub shaft_torque_nm: f64,
+}
+
+/// The engine's full load less what its alternator takes for the auxiliaries: the most the
+/// conventional vehicle's engine gives the shaft. The gear rule works on it for every vehicle,
+/// so a hybrid shifts as its conventional twin does.
+pub fn shaft_full_load_nm(vehicle: &Vehicle, speed_rad_s: f64) -> f64 {
+    let aux = &vehicle.auxiliary;
+    vehicle.engine.max_torque_nm(speed_rad_s)
+        - aux.power_w / (aux.alternator_efficiency * speed_rad_s)
 }
 
 /// The demand of a whole cycle.
@@ -95,7 +105,7 @@ impl Demand {
                 };
                 if kind != StepKind::Standstill {
                     let gear = tr.select_gear(wheel_speed_rad_s, wheel_torque_nm, |w| {
-                        vehicle.engine.max_torque_nm(w)
+                        shaft_full_load_nm(vehicle, w)
                     });
                     let turbine_speed_rad_s = tr.input_speed_rad_s(gear, wheel_speed_rad_s);
                     let turbine_torque_nm = tr.input_torque_nm(gear, wheel_torque_nm);

@@ -1,5 +1,21 @@
 //! The hevsize binary: parses the command line, runs a command, maps failures to exit codes.
 
+/// `println!` that ignores a closed stdout (`hevsize ... | head`) instead of panicking.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
+/// `eprintln!` that ignores a closed stderr.
+macro_rules! errln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
 mod cli;
 mod commands;
 
@@ -40,8 +56,8 @@ fn report(failure: &Failure) {
             e.file.display().to_string(),
             e.text.clone(),
         ));
-        eprintln!("{report:?}");
+        errln!("{report:?}");
         return;
     }
-    eprintln!("error: {failure}");
+    errln!("error: {failure}");
 }

@@ -27,7 +27,7 @@ pub const SCHEMA_VERSION: u32 = 1;
 
 /// A spec that cannot be used.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{}:{}: {}{}", file.display(), location(text, span), if field.is_empty() { String::new() } else { format!("`{field}`: ") }, message)]
+#[error("{}{}: {}{}", file.display(), location(text, span), if field.is_empty() { String::new() } else { format!("`{field}`: ") }, message)]
 pub struct SpecError {
     pub file: PathBuf,
     /// The file's text, for rendering the offending line.
@@ -57,9 +57,9 @@ fn location(text: &str, span: &Option<Range<usize>>) -> String {
     match span {
         Some(s) => {
             let (l, c) = line_column(text, s.start);
-            format!("{l}:{c}")
+            format!(":{l}:{c}")
         }
-        None => "-".into(),
+        None => String::new(),
     }
 }
 
@@ -219,6 +219,7 @@ struct EcmsSpec {
     s: Option<f64>,
     s_search_min: f64,
     s_search_max: f64,
+    electric_drive_max_speed_kmh: Option<f64>,
     hysteresis: Option<HysteresisSpec>,
 }
 
@@ -244,6 +245,34 @@ struct Ctx<'a> {
 }
 
 impl<'a> Ctx<'a> {
+    /// The dotted path of the deepest key whose key or value holds byte `offset` (empty when
+    /// none does): names the field of a type, unknown-field or missing-field error.
+    fn path_at(&self, offset: usize) -> String {
+        fn walk(table: &toml::de::DeTable, offset: usize) -> Option<Vec<String>> {
+            let holds = |r: Range<usize>| r.start <= offset && offset < r.end.max(r.start + 1);
+            for (key, value) in table.iter() {
+                let name = key.get_ref().to_string();
+                // A table's span covers only its header: look inside it too.
+                if let Some(inner) = value.get_ref().as_table()
+                    && let Some(mut rest) = walk(inner, offset)
+                {
+                    rest.insert(0, name);
+                    return Some(rest);
+                }
+                if holds(key.span()) || holds(value.span()) {
+                    return Some(vec![name]);
+                }
+            }
+            None
+        }
+        let path = self
+            .doc
+            .as_ref()
+            .and_then(|doc| walk(doc.get_ref(), offset))
+            .unwrap_or_default();
+        path.join(".")
+    }
+
     fn new(file: &'a Path, text: &'a str) -> Self {
         Self {
             file,
@@ -378,8 +407,8 @@ pub fn parse(path: &Path, text: &str) -> Result<Vehicle, SpecError> {
     let spec: SpecFile = toml::from_str(text).map_err(|e| SpecError {
         file: path.to_path_buf(),
         text: text.to_string(),
+        field: e.span().map(|s| ctx.path_at(s.start)).unwrap_or_default(),
         span: e.span(),
-        field: String::new(),
         message: e.message().trim().to_string(),
     })?;
     build(&ctx, spec)
@@ -564,12 +593,12 @@ fn build_engine(c: &Ctx, e: &EngineSpec) -> Result<Engine, SpecError> {
             "< 0 (a drag torque)",
         )?;
     }
-    let first_rpm = e.full_load.speed_rpm[0];
+    let last_rpm = e.full_load.speed_rpm.last().copied().unwrap_or(0.0);
     c.check(
-        e.idle_speed_rpm < *e.full_load.speed_rpm.last().unwrap_or(&0.0),
+        e.idle_speed_rpm < last_rpm,
         "engine.idle_speed_rpm",
         e.idle_speed_rpm,
-        &format!("below the top of the full-load curve (it starts at {first_rpm} rpm)"),
+        &format!("below the top of the full-load curve ({last_rpm} rpm)"),
     )?;
     let fuel_map = fuel_map(c, &e.fuel_map)?.scaled(scale, scale);
     let fuel = Fuel {
@@ -888,6 +917,10 @@ fn build_ecms(c: &Ctx, e: &EcmsSpec, battery: &Battery) -> Result<EcmsSettings, 
         policy,
         s_search_min: lo,
         s_search_max: e.s_search_max,
+        electric_drive_max_speed_m_s: match e.electric_drive_max_speed_kmh {
+            Some(v) => c.non_negative("ecms.electric_drive_max_speed_kmh", v)? / 3.6,
+            None => f64::INFINITY,
+        },
     })
 }
 

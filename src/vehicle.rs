@@ -25,6 +25,9 @@ pub struct EcmsSettings {
     /// The range the charge-sustaining tuner searches for `s`.
     pub s_search_min: f64,
     pub s_search_max: f64,
+    /// Pure electric driving (K0 open in traction) only up to this vehicle speed: unlimited for
+    /// a plug-in, creeping speed for a mild hybrid (paper Table 1: no pure electric mode).
+    pub electric_drive_max_speed_m_s: f64,
 }
 
 /// The hybrid's electric drive: machine, battery and their controller.

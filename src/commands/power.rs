@@ -126,7 +126,7 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
     let progress = !args.common.quiet && std::io::IsTerminal::is_terminal(&std::io::stderr());
     let say = |msg: &str| {
         if progress {
-            eprintln!("{msg}");
+            errln!("{msg}");
         }
     };
 
@@ -296,7 +296,7 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
     let files = out.commit()?;
 
     if args.common.json {
-        println!("{}", to_json(&summary));
+        outln!("{}", to_json(&summary));
         return Ok(());
     }
     let (em, b, p, c) = (
@@ -305,12 +305,13 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
         &summary.pack,
         &summary.chosen,
     );
-    println!("hevsize power: {} on {}", vehicle.name, cycle.name);
-    println!(
+    outln!("hevsize power: {} on {}", vehicle.name, cycle.name);
+    outln!(
         "  braking energy {:.3} kWh at the EM shaft over {} steps",
-        summary.braking.energy_kwh, summary.braking.points
+        summary.braking.energy_kwh,
+        summary.braking.points
     );
-    println!(
+    outln!(
         "  EM ({}): {:.1} kW at {:.0} rpm, {:.1} N m, recovers {:.1} % (eq. 13)",
         chosen_by,
         em.max_power_kw,
@@ -318,7 +319,7 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
         em.peak_torque_nm,
         100.0 * em.recovered_share_eq13
     );
-    println!(
+    outln!(
         "  battery: I_traction {:.1} A, I_braking {:.1} A -> {:.1} Ah; pack {}s{}p, {:.1} V, {:.2} kWh, {:.1} kg",
         b.traction_current_a,
         b.braking_current_a,
@@ -329,7 +330,7 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
         p.energy_kwh,
         p.mass_kg
     );
-    println!(
+    outln!(
         "  CS ECMS: {:.2} l/100 km vs {:.2} ICE-only, saving {:.1} %, s = {:.4}, SoC swing {:.1} %",
         c.fuel_l_100km,
         ice_fuel_l_100km,
@@ -338,7 +339,7 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
         100.0 * c.soc_peak_to_peak
     );
     for r in &summary.validation {
-        println!(
+        outln!(
             "    {:>5.1} kW: {:.2} l/100 km, saving {:>5.1} %, recovered {:>5.1} % (eq. 13 {:>5.1} %)",
             r.max_power_kw,
             r.fuel_l_100km,
@@ -347,7 +348,7 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
             100.0 * r.recovered_share_eq13
         );
     }
-    println!("  wrote {} files in {}", files.len(), dir.display());
+    outln!("  wrote {} files in {}", files.len(), dir.display());
     Ok(())
 }
 

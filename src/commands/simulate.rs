@@ -7,7 +7,7 @@ use hevsize::ems::equivalence::SPolicy;
 use hevsize::report::summary::{PhaseSummary, SpanSummary, phase_summaries};
 use hevsize::report::{OutDir, trace::trace_csv};
 use hevsize::sim::{Manager, Options, Run, Start, simulate};
-use hevsize::wltp::charge_sustaining::{CsCheck, tune_s};
+use hevsize::wltp::charge_sustaining::{CsCheck, TuneError, tune_s};
 
 use super::{Failure, load, out_dir, to_json, to_toml};
 use crate::cli::{EmsChoice, SimulateArgs};
@@ -123,7 +123,16 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
             drive.ecms.s_search_min,
             drive.ecms.s_search_max,
             phases,
-        )?;
+        )
+        .map_err(|e| match (e, policy) {
+            (TuneError::NotBracketed { change_at_min_wh: a, change_at_max_wh: b, .. }, SPolicy::Hysteresis(h)) if a == b => {
+                Failure::Infeasible(format!(
+                    "S_mid has no effect on this run: the SoC stays above soc_max_1 ({}) where S_low acts; tune charge sustenance from the sustaining level, e.g. --soc-init {}",
+                    h.soc_max_1, h.soc_max_1
+                ))
+            }
+            (other, _) => other.into(),
+        })?;
         policy = with_s(policy, tuned.s);
         evaluations = Some(tuned.evaluations);
         run_with(policy)?
@@ -168,32 +177,39 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
     out.write("trace.csv", &trace_csv(cycle, [run.records.as_slice()]))?;
     let files = out.commit()?;
     if args.common.json {
-        println!("{}", to_json(&summary));
+        outln!("{}", to_json(&summary));
         return Ok(());
     }
     let c = &summary.cycle;
-    println!(
+    outln!(
         "hevsize simulate: {} on {} ({})",
-        vehicle.name, cycle.name, summary.input.ems
+        vehicle.name,
+        cycle.name,
+        summary.input.ems
     );
-    println!(
+    outln!(
         "  distance {:.3} km, fuel {:.2} l/100 km, CO2 {:.1} g/km",
-        c.distance_km, c.fuel_l_100km, c.co2_g_km
+        c.distance_km,
+        c.fuel_l_100km,
+        c.co2_g_km
     );
     if let (Some(s0), Some(s1), Some(s)) = (
         summary.result.soc_initial,
         summary.result.soc_final,
         summary.result.s,
     ) {
-        println!(
+        outln!(
             "  SoC {:.4} -> {:.4}, Delta E_REESS {:+.1} Wh, s = {:.4}",
-            s0, s1, c.electric_energy_change_wh, s
+            s0,
+            s1,
+            c.electric_energy_change_wh,
+            s
         );
     }
     if let Some(cs) = &summary.charge_sustaining {
-        println!(
+        outln!(
             "  charge sustaining: {:.3} % of fuel energy (limit {:.1} %){}",
-            100.0 * cs.change_to_fuel,
+            100.0 * cs.change_to_fuel.unwrap_or(0.0),
             100.0 * cs.balance_limit,
             if cs.balanced {
                 ", balanced"
@@ -203,16 +219,19 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
         );
     }
     for p in &summary.phases {
-        println!(
+        outln!(
             "  {:<11} {:>7.3} km {:>6.2} l/100 km {:>6.1} g/km",
-            p.name, p.totals.distance_km, p.totals.fuel_l_100km, p.totals.co2_g_km
+            p.name,
+            p.totals.distance_km,
+            p.totals.fuel_l_100km,
+            p.totals.co2_g_km
         );
     }
     if c.trace_misses > 0 {
-        println!("  trace misses: {}", c.trace_misses);
+        outln!("  trace misses: {}", c.trace_misses);
     }
-    println!("  energy balance error {:.2e}", c.energy_balance_error);
-    println!(
+    outln!("  energy balance error {:.2e}", c.energy_balance_error);
+    outln!(
         "  wrote {}",
         files
             .iter()

@@ -25,28 +25,28 @@ pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
         .map(|(w, t)| w * t)
         .fold(0.0, f64::max)
         / 1e3;
-    println!("{}: valid ({})", args.vehicle.display(), v.name);
-    println!(
+    outln!("{}: valid ({})", args.vehicle.display(), v.name);
+    outln!(
         "  body       {:.0} kg, cd A {:.3} m2, k_r {}, wheel {} m",
         v.body.mass_kg,
         v.body.drag_coefficient * v.body.frontal_area_m2,
         v.body.rolling_resistance,
         v.body.wheel_radius_m
     );
-    println!(
+    outln!(
         "  gearbox    {} gears {:?}, final drive {}",
         v.transmission.gears(),
         v.transmission.gear_ratios,
         v.transmission.final_drive_ratio
     );
-    println!(
+    outln!(
         "  engine     {:.0} N m at {:.0} rpm, {:.1} kW, idle {:.0} rpm",
         peak_engine.1,
         peak_engine.0 / RPM_TO_RAD_S,
         max_power_kw,
         e.idle_speed_rad_s / RPM_TO_RAD_S
     );
-    println!(
+    outln!(
         "  EM         {:.1} N m to {:.0} rpm ({:.1} kW), {:.0} rpm max, best efficiency {:.1} %",
         m.peak_torque_nm,
         m.base_speed_rad_s / RPM_TO_RAD_S,
@@ -54,7 +54,7 @@ pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
         m.max_speed_rad_s / RPM_TO_RAD_S,
         100.0 * m.max_efficiency()
     );
-    println!(
+    outln!(
         "  battery    {}s{:.2}p, {:.1} V, {:.1} Ah, {:.2} kWh, {:.1} mOhm, {:.1} kg, SoC {}-{}",
         b.cells_in_series,
         b.cells_in_parallel,
@@ -66,9 +66,10 @@ pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
         b.soc_min,
         b.soc_max
     );
-    println!(
+    outln!(
         "  ECMS       {} torque points, policy {:?}",
-        v.drive.ecms.torque_grid_points, v.drive.ecms.policy
+        v.drive.ecms.torque_grid_points,
+        v.drive.ecms.policy
     );
     Ok(())
 }

@@ -52,16 +52,24 @@ pub fn equivalent_consumption_g_s(fuel_rate_g_s: f64, s: f64, electric_equivalen
 
 impl Ecms<'_> {
     /// Whether the battery can supply (or take) the EM's electrical power plus the auxiliaries
-    /// for this step without leaving its current limits or its SoC window (eq. 10).
+    /// for this step without leaving its current limits or its SoC window (eq. 10). A candidate
+    /// without EM torque is held only to the current limits: the auxiliaries and a spinning
+    /// machine's idle losses draw on the battery whatever the controller decides.
     #[inline]
-    fn battery_allows(&self, ocv_v: f64, soc: f64, duration_s: f64, em_power_w: f64) -> bool {
+    fn battery_allows(
+        &self,
+        ocv_v: f64,
+        soc: f64,
+        dt_s: f64,
+        em_torque_nm: f64,
+        em_power_w: f64,
+    ) -> bool {
         let b = self.battery;
         match b.current_at_ocv_a(ocv_v, em_power_w + self.auxiliary_power_w) {
             Ok(i) => {
-                let next = b.soc_after(soc, i, duration_s);
-                b.current_allowed(i)
-                    && !(i > 0.0 && next < b.soc_min)
-                    && !(i < 0.0 && next > b.soc_max)
+                let next = b.soc_after(soc, i, dt_s);
+                let leaves_window = (i > 0.0 && next < b.soc_min) || (i < 0.0 && next > b.soc_max);
+                b.current_allowed(i) && (em_torque_nm == 0.0 || !leaves_window)
             }
             Err(_) => false,
         }
@@ -98,7 +106,7 @@ impl Ecms<'_> {
             for k in 0..n {
                 let t_em = t_lo * (1.0 - k as f64 / (n - 1) as f64);
                 let p_em = self.motor.electric_power_w(w, t_em);
-                if t_em == 0.0 || self.battery_allows(ocv_v, soc, dt, p_em) {
+                if t_em == 0.0 || self.battery_allows(ocv_v, soc, dt, t_em, p_em) {
                     let cost = s * equivalent_fuel_rate_g_s(p_em, lhv, eta_max);
                     consider(
                         cost,
@@ -112,10 +120,10 @@ impl Ecms<'_> {
             return Ok(best.map(|(_, split)| split).unwrap_or(off));
         }
 
-        // Traction. Engine off, K0 open: the EM alone.
-        if t_req <= em_max {
+        // Traction. Engine off, K0 open: the EM alone, up to the pure-electric speed limit.
+        if t_req <= em_max && step.speed_m_s <= self.settings.electric_drive_max_speed_m_s {
             let p_em = self.motor.electric_power_w(w, t_req);
-            if self.battery_allows(ocv_v, soc, dt, p_em) {
+            if self.battery_allows(ocv_v, soc, dt, t_req, p_em) {
                 consider(
                     s * equivalent_fuel_rate_g_s(p_em, lhv, eta_max),
                     Split {
@@ -141,7 +149,7 @@ impl Ecms<'_> {
                     return;
                 }
                 let p_em = self.motor.electric_power_w(w, t_em);
-                if !self.battery_allows(ocv_v, soc, dt, p_em) {
+                if !self.battery_allows(ocv_v, soc, dt, t_em, p_em) {
                     return;
                 }
                 let fuel = engine.fuel_rate_on_row_g_s(row, w, t_ice);

@@ -31,8 +31,9 @@ pub struct CsCheck {
     pub ress_energy_change_wh: f64,
     pub fuel_energy_wh: f64,
     pub cycle_energy_wh: f64,
-    /// |Delta E_REESS| / E_fuel.
-    pub change_to_fuel: f64,
+    /// |Delta E_REESS| / E_fuel; absent when no fuel was burnt.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub change_to_fuel: Option<f64>,
     /// |Delta E_REESS| / E_cycle.
     pub change_to_cycle: f64,
     pub balance_limit: f64,
@@ -45,11 +46,7 @@ impl CsCheck {
         let change = totals.ress_energy_change_wh;
         let fuel_wh = totals.fuel_energy_j / 3600.0;
         let cycle_wh = cycle_energy_j / 3600.0;
-        let change_to_fuel = if fuel_wh > 0.0 {
-            change.abs() / fuel_wh
-        } else {
-            f64::INFINITY
-        };
+        let change_to_fuel = (fuel_wh > 0.0).then(|| change.abs() / fuel_wh);
         let change_to_cycle = change.abs() / cycle_wh.max(f64::MIN_POSITIVE);
         let limit = balance_fraction(phases);
         CsCheck {
@@ -59,7 +56,8 @@ impl CsCheck {
             change_to_fuel,
             change_to_cycle,
             balance_limit: limit,
-            balanced: change_to_fuel <= limit,
+            // Without fuel, only a battery that ends where it started is balanced.
+            balanced: change_to_fuel.map_or(change == 0.0, |r| r <= limit),
             break_off: change_to_cycle < BREAK_OFF_FRACTION,
         }
     }
