@@ -2,4 +2,6 @@
 
 mod bad_input;
 mod power;
+mod properties;
+mod scale;
 mod simulate;
