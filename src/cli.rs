@@ -27,6 +27,10 @@ pub enum Command {
     /// recovers (eq. 13), the battery from its peak currents (eq. 15-16) and C-rates, checked by
     /// charge-sustaining ECMS runs.
     Power(PowerArgs),
+    /// Capacity-based sizing of a plug-in hybrid (paper Figure 1): the EM from the ICE-only
+    /// torque locus, the WLTP CD+CS test with utility-factor weighting (eq. 1-3), the battery for
+    /// a CO2 target (eq. 4-5) verified by simulation, and a sweep of capacities (Table 4).
+    Capacity(CapacityArgs),
 }
 
 /// Options every command that writes a report shares.
@@ -130,4 +134,27 @@ pub struct PowerArgs {
         default_value = "5,10,15,20,25,30,35,40"
     )]
     pub validate_kw: Vec<f64>,
+}
+
+#[derive(Debug, Args)]
+pub struct CapacityArgs {
+    #[command(flatten)]
+    pub common: CommonArgs,
+    /// Weighted CO2 target, g/km (paper: 48 g/km gives 25 kWh).
+    #[arg(long, value_name = "G_KM", default_value_t = 48.0)]
+    pub target_co2: f64,
+    /// Tentative capacity E_Tent of eq. 5, kWh [default: the spec's pack energy].
+    #[arg(long, value_name = "KWH")]
+    pub tentative_kwh: Option<f64>,
+    /// The largest capacity the target sizing may choose, kWh.
+    #[arg(long, value_name = "KWH", default_value_t = 60.0)]
+    pub max_kwh: f64,
+    /// Capacities of the sweep (Table 4), kWh.
+    #[arg(
+        long,
+        value_name = "KWH,...",
+        value_delimiter = ',',
+        default_value = "5,10,15,20,25,30,35,40"
+    )]
+    pub sweep: Vec<f64>,
 }

@@ -30,6 +30,7 @@ fn main() -> ExitCode {
         cli::Command::Simulate(a) => commands::simulate::run(a),
         cli::Command::Validate(a) => commands::validate::run(a),
         cli::Command::Power(a) => commands::power::run(a),
+        cli::Command::Capacity(a) => commands::capacity::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,5 +1,6 @@
 //! One file per command: each loads its inputs, calls the library and writes its report.
 
+pub mod capacity;
 pub mod power;
 pub mod simulate;
 pub mod validate;

@@ -48,16 +48,6 @@ struct SimResult {
     cycle_energy_kwh: f64,
 }
 
-/// The policy with its sustaining factor set to `s` (S_mid for the hysteresis policy).
-fn with_s(policy: SPolicy, s: f64) -> SPolicy {
-    match policy {
-        SPolicy::Constant(_) => SPolicy::Constant(s),
-        SPolicy::Hysteresis(h) => {
-            SPolicy::Hysteresis(hevsize::ems::equivalence::Hysteresis { s_mid: s, ..h })
-        }
-    }
-}
-
 pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
     let loaded = load(&args.common)?;
     let (vehicle, cycle) = (&loaded.vehicle, &loaded.cycle);
@@ -115,7 +105,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
                     vehicle,
                     &demand,
                     phases,
-                    Manager::Ecms(with_s(policy, s)),
+                    Manager::Ecms(policy.with_sustaining_s(s)),
                     start,
                     quick,
                 )
@@ -133,17 +123,14 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
             }
             (other, _) => other.into(),
         })?;
-        policy = with_s(policy, tuned.s);
+        policy = policy.with_sustaining_s(tuned.s);
         evaluations = Some(tuned.evaluations);
         run_with(policy)?
     } else {
         run_with(policy)?
     };
     let fuel = &vehicle.engine.fuel;
-    let sustaining_s = match policy {
-        SPolicy::Constant(s) => s,
-        SPolicy::Hysteresis(h) => h.s_mid,
-    };
+    let sustaining_s = policy.sustaining_s();
     let summary = Summary {
         command: "simulate",
         hevsize_version: env!("CARGO_PKG_VERSION"),

@@ -74,6 +74,22 @@ impl SPolicy {
         }
     }
 
+    /// The policy with its sustaining factor set to `s`: the constant itself, or S_mid.
+    pub fn with_sustaining_s(self, s: f64) -> Self {
+        match self {
+            SPolicy::Constant(_) => SPolicy::Constant(s),
+            SPolicy::Hysteresis(h) => SPolicy::Hysteresis(Hysteresis { s_mid: s, ..h }),
+        }
+    }
+
+    /// The sustaining factor: the constant, or S_mid.
+    pub fn sustaining_s(&self) -> f64 {
+        match self {
+            SPolicy::Constant(s) => *s,
+            SPolicy::Hysteresis(h) => h.s_mid,
+        }
+    }
+
     /// The level and `s` for a step that starts at `soc` in `level`.
     pub fn step(&self, level: Level, soc: f64) -> (Level, f64) {
         match self {

@@ -1,4 +1,6 @@
 //! The sizing pipelines and the pack design they share.
 
+pub mod capacity;
+pub mod ev_performance;
 pub mod pack;
 pub mod power;

@@ -5,7 +5,8 @@
 //! - Balance: no correction is needed when |Delta E_REESS| is at most 0.5 % of the fuel energy
 //!   (4-phase WLTC; 1 % for 3 phases, 1.5 % for 2 phases).
 //!
-//! The search brackets `s` in the spec's range and closes the bracket by the Illinois variant of
+//! The search brackets `s` in the spec's range (the ends, else a geometric scan inside it) and
+//! closes the bracket by the Illinois variant of
 //! regula falsi on the battery energy change, which rises with `s` (a dearer electricity charges
 //! more). It stops when the change is within a tenth of the balance allowance, or the bracket has
 //! collapsed; the best run found must meet the balance criterion.
@@ -99,6 +100,12 @@ pub enum TuneError {
     Miss(#[from] TraceMiss),
 }
 
+/// Bisection steps towards the smallest balanced `s` when no sign change brackets one.
+const BOUNDARY_STEPS: usize = 12;
+
+/// Interior points tried when the ends of the range do not bracket a sustaining `s`.
+const SCAN_POINTS: usize = 15;
+
 /// Finds `s` in `[s_min, s_max]` for which `run_at(s)` is balanced; `phases` sets the allowance.
 pub fn tune_s(
     mut run_at: impl FnMut(f64) -> Result<Run, TraceMiss>,
@@ -117,18 +124,66 @@ pub fn tune_s(
     };
     let (mut a, (mut fa, run_a)) = (s_min, eval(s_min)?);
     let (mut b, (mut fb, run_b)) = (s_max, eval(s_max)?);
+    let (change_at_min_wh, change_at_max_wh) = (fa, fb);
     let mut best = if fa.abs() <= fb.abs() {
         (a, run_a)
     } else {
         (b, run_b)
     };
     if fa.signum() == fb.signum() && fa.abs() > allowance(&best.1) {
-        return Err(TuneError::NotBracketed {
-            s_min,
-            s_max,
-            change_at_min_wh: fa,
-            change_at_max_wh: fb,
-        });
+        // No sign change at the ends (a policy whose bands the SoC leaves at high s, for one):
+        // look for one inside, on a geometric scan of the range.
+        let mut bracket = None;
+        let mut first_balanced = None;
+        let (mut prev_s, mut prev_f) = (a, fa);
+        for k in 1..=SCAN_POINTS {
+            let s = s_min * (s_max / s_min).powf(k as f64 / (SCAN_POINTS + 1) as f64);
+            let (fs, run) = eval(s)?;
+            if fs.signum() != prev_f.signum() {
+                bracket = Some(((prev_s, prev_f), (s, fs)));
+                break;
+            }
+            if fs.abs() <= allowance(&run) {
+                first_balanced = Some((prev_s, s, run));
+                break;
+            }
+            if fs.abs() < residual(&best.1).abs() {
+                best = (s, run);
+            }
+            (prev_s, prev_f) = (s, fs);
+        }
+        match (bracket, first_balanced) {
+            (Some(((lo, flo), (hi, fhi))), _) => {
+                (a, fa, b, fb) = (lo, flo, hi, fhi);
+            }
+            (None, Some((mut lo, mut hi, mut run))) => {
+                // Balanced without a sign change: the smallest balanced s, where S_mid itself
+                // starts to sustain, by bisection on the criterion.
+                for _ in 0..BOUNDARY_STEPS {
+                    let mid = 0.5 * (lo + hi);
+                    let (fm, run_mid) = eval(mid)?;
+                    if fm.abs() <= allowance(&run_mid) {
+                        (hi, run) = (mid, run_mid);
+                    } else {
+                        lo = mid;
+                    }
+                }
+                return Ok(Tuned {
+                    s: hi,
+                    run,
+                    evaluations,
+                });
+            }
+            (None, None) if residual(&best.1).abs() <= allowance(&best.1) => {}
+            (None, None) => {
+                return Err(TuneError::NotBracketed {
+                    s_min,
+                    s_max,
+                    change_at_min_wh,
+                    change_at_max_wh,
+                });
+            }
+        }
     }
     let mut side = 0;
     for _ in 0..60 {

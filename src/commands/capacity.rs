@@ -1,0 +1,486 @@
+//! `hevsize capacity`: capacity-based sizing of a plug-in hybrid (paper section 5.1).
+
+use serde::Serialize;
+
+use hevsize::demand::Demand;
+use hevsize::powertrain::RPM_TO_RAD_S;
+use hevsize::report::OutDir;
+use hevsize::report::plot::{Chart, PALETTE};
+use hevsize::report::trace::trace_csv;
+use hevsize::sim::{Manager, Options, Start, simulate};
+use hevsize::sizing::capacity::{
+    CapacityRow, EmRequirement, Estimate, Iteration, LocusPoint, TargetError, battery_for_capacity,
+    em_requirement, ice_torque_locus, size_for_target, sweep,
+};
+use hevsize::sizing::ev_performance::{
+    EvPerformance, TractionPoint, ev_performance, traction_curve,
+};
+use hevsize::sizing::pack::{PackDesign, design_pack};
+use hevsize::wltp::cd_cs::{CdCsError, CdCsTest, OvcResults, PhaseResult};
+
+use super::{Failure, load, out_dir, to_json, to_toml};
+use crate::cli::CapacityArgs;
+
+#[derive(Debug, Serialize)]
+struct Summary {
+    command: &'static str,
+    hevsize_version: &'static str,
+    input: Input,
+    ice_only: IceOnly,
+    em_requirement: EmRequirementOut,
+    em: Em,
+    ev_performance: EvPerformance,
+    estimate: Estimate,
+    iterations: Vec<Iteration>,
+    battery: BatteryOut,
+    pack: PackDesign,
+    wltp: OvcResults,
+    sweep: Vec<CapacityRow>,
+}
+
+#[derive(Debug, Serialize)]
+struct Input {
+    vehicle_file: String,
+    spec_fingerprint: String,
+    vehicle_name: String,
+    cycle: String,
+    target_co2_g_km: f64,
+    tentative_kwh: f64,
+    max_kwh: f64,
+    sweep_kwh: Vec<f64>,
+}
+
+#[derive(Debug, Serialize)]
+struct IceOnly {
+    fuel_l_100km: f64,
+    co2_g_km: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct EmRequirementOut {
+    peak_torque_nm: f64,
+    speed_at_peak_torque_rpm: f64,
+    max_power_kw: f64,
+    speed_at_max_power_rpm: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct Em {
+    peak_torque_nm: f64,
+    base_speed_rpm: f64,
+    peak_power_kw: f64,
+    continuous_torque_nm: f64,
+    max_speed_rpm: f64,
+    max_efficiency: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct BatteryOut {
+    capacity_kwh: f64,
+    mass_kg: f64,
+    nominal_voltage_v: f64,
+    capacity_ah: f64,
+    cells_in_series: u32,
+    equivalent_cells_in_parallel: f64,
+}
+
+fn check_args(a: &CapacityArgs) -> Result<(), Failure> {
+    let bad = |flag: &str, v: f64, valid: &str| {
+        Err(Failure::Usage(format!("--{flag} {v}: must be {valid}")))
+    };
+    if !(a.target_co2.is_finite() && a.target_co2 > 0.0) {
+        return bad("target-co2", a.target_co2, "a CO2 in g/km > 0");
+    }
+    if !(a.max_kwh.is_finite() && a.max_kwh > 0.0) {
+        return bad("max-kwh", a.max_kwh, "> 0");
+    }
+    if let Some(e) = a
+        .tentative_kwh
+        .filter(|e| !(e.is_finite() && *e > 0.0 && *e <= a.max_kwh))
+    {
+        return bad(
+            "tentative-kwh",
+            e,
+            &format!("in (0, --max-kwh = {}]", a.max_kwh),
+        );
+    }
+    if let Some(&e) = a.sweep.iter().find(|e| !(e.is_finite() && **e > 0.0)) {
+        return bad("sweep", e, "a list of capacities > 0");
+    }
+    Ok(())
+}
+
+fn cd_failure(e: CdCsError) -> Failure {
+    match e {
+        CdCsError::Miss(m) => Failure::Miss(m),
+        other => Failure::Infeasible(other.to_string()),
+    }
+}
+
+pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
+    check_args(args)?;
+    let loaded = load(&args.common)?;
+    let (vehicle, cycle) = (&loaded.vehicle, &loaded.cycle);
+    let progress = !args.common.quiet && std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let say = |msg: &str| {
+        if progress {
+            errln!("{msg}");
+        }
+    };
+
+    // 1. The ICE-only run and the EM from its torque locus.
+    say("capacity: ICE-only run and torque locus");
+    let ice_demand = Demand::new(vehicle, cycle, 0.0);
+    let soc = vehicle.drive.soc_initial;
+    let start = Start {
+        soc,
+        level: vehicle.drive.ecms.policy.initial_level(soc),
+    };
+    let ice = simulate(
+        vehicle,
+        &ice_demand,
+        cycle.phases.len(),
+        Manager::IceOnly,
+        start,
+        Options::default(),
+    )?;
+    let fuel = &vehicle.engine.fuel;
+    let km = ice.totals.distance_m / 1000.0;
+    let locus = ice_torque_locus(&ice_demand);
+    let need = em_requirement(&locus)
+        .ok_or_else(|| Failure::Infeasible(format!("the cycle {} asks no traction", cycle.name)))?;
+    let motor = vehicle
+        .drive
+        .motor
+        .scaled(need.peak_torque_nm, need.base_speed_rad_s);
+    let sized = vehicle.with_motor(motor.clone());
+
+    // 2. Electric performance with the tentative battery.
+    say("capacity: electric performance");
+    let tentative_kwh = args
+        .tentative_kwh
+        .unwrap_or(vehicle.drive.battery.nominal_energy_wh() / 1e3);
+    let with_tentative =
+        sized.with_battery(battery_for_capacity(&sized.drive.battery, tentative_kwh));
+    let performance = ev_performance(&with_tentative);
+    let curve_top = if performance.top_speed_kmh.is_finite() {
+        performance.top_speed_kmh
+    } else {
+        200.0
+    };
+    let curve = traction_curve(&with_tentative, (curve_top + 20.0).min(300.0), 1.0);
+
+    // 3-5. The target sizing and the sweep.
+    say("capacity: sizing for the CO2 target");
+    let target = size_for_target(&sized, cycle, tentative_kwh, args.target_co2, args.max_kwh)
+        .map_err(|e| match e {
+            TargetError::Capacity(c) => cd_failure(c.source),
+            other => Failure::Infeasible(other.to_string()),
+        })?;
+    say("capacity: sweep");
+    let rows = sweep(&sized, cycle, &args.sweep).map_err(|e| cd_failure(e.source))?;
+
+    // 6. The pack for the sized capacity.
+    let battery = battery_for_capacity(&sized.drive.battery, target.row.capacity_kwh);
+    let cell = &battery.cell;
+    let pack = design_pack(
+        cell,
+        battery.nominal_voltage_v(),
+        battery.capacity_ah(),
+        battery.specific_energy_wh_kg,
+    );
+
+    let summary = Summary {
+        command: "capacity",
+        hevsize_version: env!("CARGO_PKG_VERSION"),
+        input: Input {
+            vehicle_file: args.common.vehicle.display().to_string(),
+            spec_fingerprint: loaded.fingerprint.clone(),
+            vehicle_name: vehicle.name.clone(),
+            cycle: cycle.name.clone(),
+            target_co2_g_km: args.target_co2,
+            tentative_kwh,
+            max_kwh: args.max_kwh,
+            sweep_kwh: args.sweep.clone(),
+        },
+        ice_only: IceOnly {
+            fuel_l_100km: 100.0 * fuel.litres(ice.totals.fuel_g) / km,
+            co2_g_km: fuel.co2_g(ice.totals.fuel_g) / km,
+        },
+        em_requirement: requirement_out(&need),
+        em: Em {
+            peak_torque_nm: motor.peak_torque_nm,
+            base_speed_rpm: motor.base_speed_rad_s / RPM_TO_RAD_S,
+            peak_power_kw: motor.peak_power_w() / 1e3,
+            continuous_torque_nm: motor.continuous_torque_nm,
+            max_speed_rpm: motor.max_speed_rad_s / RPM_TO_RAD_S,
+            max_efficiency: motor.max_efficiency(),
+        },
+        ev_performance: performance,
+        estimate: target.estimate,
+        iterations: target.iterations.clone(),
+        battery: BatteryOut {
+            capacity_kwh: target.row.capacity_kwh,
+            mass_kg: battery.mass_kg(),
+            nominal_voltage_v: battery.nominal_voltage_v(),
+            capacity_ah: battery.capacity_ah(),
+            cells_in_series: battery.cells_in_series,
+            equivalent_cells_in_parallel: battery.cells_in_parallel,
+        },
+        pack,
+        wltp: target.test.results.clone(),
+        sweep: rows,
+    };
+
+    let dir = out_dir(&args.common, "capacity");
+    let mut out = OutDir::create(&dir)?;
+    out.write("summary.toml", to_toml(&summary).as_bytes())?;
+    out.write("sweep.csv", &sweep_csv(&summary.sweep))?;
+    out.write(
+        "cd_cs_trace.csv",
+        &trace_csv(
+            cycle,
+            target.test.cycles.iter().map(|r| r.records.as_slice()),
+        ),
+    )?;
+    out.write("phases.csv", &phases_csv(&target.test.phases))?;
+    out.write("ice_torque_locus.csv", &locus_csv(&locus))?;
+    out.write("ev_performance.csv", &curve_csv(&curve))?;
+    out.write(
+        "fig10_em_working_points.svg",
+        fig10(&locus, &target.test, &motor).as_bytes(),
+    )?;
+    out.write("fig11_soc_speed.svg", fig11(&target.test, cycle).as_bytes())?;
+    out.write("fig12_capacity_sweep.svg", fig12(&summary.sweep).as_bytes())?;
+    let files = out.commit()?;
+
+    if args.common.json {
+        outln!("{}", to_json(&summary));
+        return Ok(());
+    }
+    let (em, w, p, e) = (
+        &summary.em,
+        &summary.wltp,
+        &summary.pack,
+        &summary.ev_performance,
+    );
+    outln!("hevsize capacity: {} on {}", vehicle.name, cycle.name);
+    outln!(
+        "  EM from the ICE-only locus: {:.1} N m at {:.0} rpm, {:.1} kW (largest power request {:.1} kW at {:.0} rpm)",
+        em.peak_torque_nm,
+        em.base_speed_rpm,
+        em.peak_power_kw,
+        summary.em_requirement.max_power_kw,
+        summary.em_requirement.speed_at_max_power_rpm
+    );
+    outln!(
+        "  electric: 0-50 {:.1} s, 0-120 {:.1} s, top {:.0} km/h, {:.0} km/h on 6 %, {:.0} % at 30 km/h, {:.0} % at 60 km/h",
+        e.time_0_50_kmh_s,
+        e.time_0_120_kmh_s,
+        e.top_speed_kmh,
+        e.speed_on_6_percent_kmh,
+        e.gradeability_30_kmh_percent,
+        e.gradeability_60_kmh_percent
+    );
+    outln!(
+        "  target {:.1} g/km: estimate {:.2} kWh from {:.1} kWh, verified {:.2} kWh in {} runs -> {:.1} g/km",
+        args.target_co2,
+        summary.estimate.capacity_target_kwh,
+        tentative_kwh,
+        summary.battery.capacity_kwh,
+        summary.iterations.len(),
+        w.co2_weighted_g_km
+    );
+    outln!(
+        "  pack {}s{}p, {:.1} V, {:.0} Ah, {:.2} kWh, {:.0} kg; R_CDA {:.2} km, UF {:.3}, CS {:.2} l/100 km, peak EM current {:.0} A",
+        p.cells_in_series,
+        p.cells_in_parallel,
+        p.nominal_voltage_v,
+        p.capacity_ah,
+        p.energy_kwh,
+        p.mass_kg,
+        w.r_cda_km,
+        w.utility_factor_r_cda,
+        w.fc_cs_l_100km,
+        w.peak_em_current_a
+    );
+    outln!(
+        "  {:>6} {:>6} {:>8} {:>8} {:>7} {:>8} {:>6}",
+        "kWh",
+        "kg",
+        "FC_CS",
+        "FC_w",
+        "CO2_w",
+        "R_CDA",
+        "UF"
+    );
+    for r in &summary.sweep {
+        outln!(
+            "  {:>6.1} {:>6.0} {:>8.2} {:>8.2} {:>7.1} {:>8.2} {:>6.3}",
+            r.capacity_kwh,
+            r.battery_mass_kg,
+            r.fc_cs_l_100km,
+            r.fc_weighted_l_100km,
+            r.co2_weighted_g_km,
+            r.r_cda_km,
+            r.utility_factor_r_cda
+        );
+    }
+    outln!("  wrote {} files in {}", files.len(), dir.display());
+    Ok(())
+}
+
+fn requirement_out(n: &EmRequirement) -> EmRequirementOut {
+    EmRequirementOut {
+        peak_torque_nm: n.peak_torque_nm,
+        speed_at_peak_torque_rpm: n.speed_at_peak_torque_rad_s / RPM_TO_RAD_S,
+        max_power_kw: n.max_power_w / 1e3,
+        speed_at_max_power_rpm: n.speed_at_max_power_rad_s / RPM_TO_RAD_S,
+    }
+}
+
+fn csv_of<T: Serialize>(rows: &[T]) -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r).expect("in-memory CSV");
+    }
+    w.into_inner().expect("in-memory CSV")
+}
+
+fn sweep_csv(rows: &[CapacityRow]) -> Vec<u8> {
+    csv_of(rows)
+}
+
+fn phases_csv(rows: &[PhaseResult]) -> Vec<u8> {
+    csv_of(rows)
+}
+
+fn locus_csv(locus: &[LocusPoint]) -> Vec<u8> {
+    #[derive(Serialize)]
+    struct Row {
+        time_s: f64,
+        engine_speed_rpm: f64,
+        torque_request_nm: f64,
+    }
+    let rows: Vec<Row> = locus
+        .iter()
+        .map(|p| Row {
+            time_s: p.time_s,
+            engine_speed_rpm: p.speed_rad_s / RPM_TO_RAD_S,
+            torque_request_nm: p.torque_nm,
+        })
+        .collect();
+    csv_of(&rows)
+}
+
+fn curve_csv(curve: &[TractionPoint]) -> Vec<u8> {
+    csv_of(curve)
+}
+
+fn envelope(motor: &hevsize::powertrain::motor::Motor) -> Vec<(f64, f64)> {
+    (0..=140)
+        .map(|k| motor.max_speed_rad_s * k as f64 / 140.0)
+        .map(|w| (w / RPM_TO_RAD_S, motor.max_torque_nm(w)))
+        .collect()
+}
+
+fn fig10(
+    locus: &[LocusPoint],
+    test: &CdCsTest,
+    motor: &hevsize::powertrain::motor::Motor,
+) -> String {
+    let ice: Vec<(f64, f64)> = locus
+        .iter()
+        .map(|p| (p.speed_rad_s / RPM_TO_RAD_S, p.torque_nm))
+        .collect();
+    let em: Vec<(f64, f64)> = test
+        .cycles
+        .iter()
+        .flat_map(|r| r.records.iter())
+        .filter(|r| r.em_torque_nm != 0.0)
+        .map(|r| (r.em_speed_rad_s / RPM_TO_RAD_S, r.em_torque_nm))
+        .collect();
+    let env = envelope(motor);
+    let neg: Vec<(f64, f64)> = env.iter().map(|&(w, t)| (w, -t)).collect();
+    let t = motor.peak_torque_nm * 1.1;
+    Chart::new(
+        "EM working points in the CD+CS test and the ICE-only torque locus (Fig. 9-10)",
+        "speed (rpm)",
+        "torque (N m)",
+        (0.0, motor.max_speed_rad_s / RPM_TO_RAD_S),
+        (-t, t),
+    )
+    .scatter(&ice, PALETTE[4], "ICE-only torque request")
+    .scatter(&em, PALETTE[0], "EM working points")
+    .line(&env, "black", "EM envelope")
+    .line(&neg, "black", "")
+    .render()
+}
+
+fn fig11(test: &CdCsTest, cycle: &hevsize::cycle::Cycle) -> String {
+    let duration = cycle.duration_s();
+    let mut soc = Vec::new();
+    let mut speed = Vec::new();
+    let mut distance_km = 0.0;
+    let mut r_cda_time = None;
+    for (c, run) in test.cycles.iter().enumerate() {
+        for (i, r) in run.records.iter().enumerate() {
+            let t = c as f64 * duration + r.time_s - cycle.time_s[0];
+            soc.push((t, 100.0 * r.soc));
+            speed.push((t, r.speed_m_s * 3.6));
+            distance_km += r.speed_m_s * cycle.step_duration_s(i) / 1000.0;
+            if r_cda_time.is_none() && distance_km >= test.results.r_cda_km {
+                r_cda_time = Some(t);
+            }
+        }
+    }
+    let n = test.results.transition_cycle as f64;
+    let t_end = test.cycles.len() as f64 * duration;
+    let mut chart = Chart::new(
+        "SoC and speed over the CD+CS test (Fig. 11)",
+        "time (s)",
+        "SoC (%) / speed (km/h)",
+        (0.0, t_end),
+        (0.0, 140.0),
+    );
+    chart
+        .line(&speed, PALETTE[5], "speed (km/h)")
+        .line(&soc, PALETTE[0], "SoC (%)");
+    chart.vline((n - 1.0) * duration, PALETTE[1], "cycle n starts");
+    chart.vline(n * duration, PALETTE[1], "confirmation n+1");
+    if let Some(t) = r_cda_time {
+        chart.vline(t, "black", "R_CDA");
+    }
+    chart.render()
+}
+
+fn fig12(rows: &[CapacityRow]) -> String {
+    let x_max = rows.iter().map(|r| r.capacity_kwh).fold(1.0, f64::max);
+    let range: Vec<(f64, f64)> = rows.iter().map(|r| (r.capacity_kwh, r.r_cda_km)).collect();
+    let co2: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| (r.capacity_kwh, r.co2_weighted_g_km))
+        .collect();
+    let uf: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| (r.capacity_kwh, 100.0 * r.utility_factor_r_cda))
+        .collect();
+    let y_max = range
+        .iter()
+        .chain(&co2)
+        .chain(&uf)
+        .map(|p| p.1)
+        .fold(100.0, f64::max)
+        * 1.05;
+    Chart::new(
+        "Range, weighted CO2 and utility factor against capacity (Fig. 12)",
+        "battery capacity (kWh)",
+        "R_CDA (km) / CO2 (g/km) / UF (%)",
+        (0.0, x_max),
+        (0.0, y_max),
+    )
+    .line(&range, PALETTE[0], "R_CDA (km)")
+    .line(&co2, PALETTE[1], "weighted CO2 (g/km)")
+    .line(&uf, PALETTE[2], "cumulative UF (%)")
+    .render()
+}

@@ -1,0 +1,303 @@
+//! Capacity-based sizing for plug-in hybrids (paper section 2, Figure 1, and 5.1).
+//!
+//! 1. The EM from the ICE-only run's locus of (engine speed, shaft torque request): its peak
+//!    torque is the largest request; its base speed the speed of that request, raised where
+//!    needed so that the EM's constant-power line also covers the largest power request (5.1.1:
+//!    the EM must run the vehicle electrically in all the cycle's conditions).
+//! 2. The battery for a capacity at the pack voltage: cells in series for the voltage, the
+//!    parallel count (continuous in the sweep, as the paper's Table 4) for the capacity, its
+//!    mass at the pack specific energy added to the vehicle (eq. 11).
+//! 3. The CD+CS test per capacity, and the capacity for a CO2 target by eq. 4 and 5, verified by
+//!    running the test at the estimate and repeating eq. 5 until within 1 g/km.
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::cycle::Cycle;
+use crate::demand::{Demand, StepKind};
+use crate::powertrain::battery::Battery;
+use crate::powertrain::transmission::Converter;
+use crate::vehicle::Vehicle;
+use crate::wltp::cd_cs::{CdCsError, CdCsTest, run_cd_cs_test};
+use crate::wltp::ovc::{target_capacity_kwh, target_utility_factor};
+use crate::wltp::utility_factor::distance_for_utility_factor_km;
+
+/// One point of the ICE-only torque locus.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LocusPoint {
+    pub time_s: f64,
+    pub speed_rad_s: f64,
+    pub torque_nm: f64,
+}
+
+/// The traction steps of the conventional vehicle's demand, at the engine shaft.
+pub fn ice_torque_locus(demand: &Demand) -> Vec<LocusPoint> {
+    demand
+        .steps
+        .iter()
+        .filter(|s| s.kind == StepKind::Traction && s.converter != Converter::Open)
+        .map(|s| LocusPoint {
+            time_s: s.time_s,
+            speed_rad_s: s.shaft_speed_rad_s,
+            torque_nm: s.shaft_torque_nm,
+        })
+        .collect()
+}
+
+/// What the locus asks of the EM.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EmRequirement {
+    pub peak_torque_nm: f64,
+    pub speed_at_peak_torque_rad_s: f64,
+    pub max_power_w: f64,
+    pub speed_at_max_power_rad_s: f64,
+    /// max(speed at peak torque, max power / peak torque).
+    pub base_speed_rad_s: f64,
+}
+
+pub fn em_requirement(locus: &[LocusPoint]) -> Option<EmRequirement> {
+    let peak = locus
+        .iter()
+        .max_by(|a, b| a.torque_nm.total_cmp(&b.torque_nm))?;
+    let power = locus
+        .iter()
+        .max_by(|a, b| (a.torque_nm * a.speed_rad_s).total_cmp(&(b.torque_nm * b.speed_rad_s)))?;
+    let max_power_w = power.torque_nm * power.speed_rad_s;
+    Some(EmRequirement {
+        peak_torque_nm: peak.torque_nm,
+        speed_at_peak_torque_rad_s: peak.speed_rad_s,
+        max_power_w,
+        speed_at_max_power_rad_s: power.speed_rad_s,
+        base_speed_rad_s: peak.speed_rad_s.max(max_power_w / peak.torque_nm),
+    })
+}
+
+/// The spec's battery rebuilt for `capacity_kwh` at its own pack voltage.
+pub fn battery_for_capacity(base: &Battery, capacity_kwh: f64) -> Battery {
+    let series = base.cells_in_series;
+    let parallel = capacity_kwh * 1e3
+        / (f64::from(series) * base.cell.nominal_voltage_v * base.cell.capacity_ah);
+    base.with_parallel(parallel)
+}
+
+/// One capacity's results: the rows of the paper's Table 4 and more.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CapacityRow {
+    pub capacity_kwh: f64,
+    pub battery_mass_kg: f64,
+    pub fc_cs_l_100km: f64,
+    pub fc_weighted_l_100km: f64,
+    pub co2_cs_g_km: f64,
+    pub co2_weighted_g_km: f64,
+    pub r_cda_km: f64,
+    pub utility_factor_r_cda: f64,
+    pub eaer_km: f64,
+    pub cycles_driven: usize,
+    pub transition_cycle: usize,
+    pub peak_em_current_a: f64,
+    pub s_mid: f64,
+}
+
+/// Runs the CD+CS test on `vehicle` with a battery of `capacity_kwh`.
+pub fn evaluate_capacity(
+    vehicle: &Vehicle,
+    cycle: &Cycle,
+    capacity_kwh: f64,
+) -> Result<(CapacityRow, CdCsTest), CdCsError> {
+    let v = vehicle.with_battery(battery_for_capacity(&vehicle.drive.battery, capacity_kwh));
+    let mass = v.drive.battery.mass_kg();
+    let demand = Demand::new(&v, cycle, mass);
+    let test = run_cd_cs_test(&v, cycle, &demand)?;
+    let r = &test.results;
+    let row = CapacityRow {
+        capacity_kwh,
+        battery_mass_kg: mass,
+        fc_cs_l_100km: r.fc_cs_l_100km,
+        fc_weighted_l_100km: r.fc_weighted_l_100km,
+        co2_cs_g_km: r.co2_cs_g_km,
+        co2_weighted_g_km: r.co2_weighted_g_km,
+        r_cda_km: r.r_cda_km,
+        utility_factor_r_cda: r.utility_factor_r_cda,
+        eaer_km: r.eaer_km,
+        cycles_driven: r.cycles_driven,
+        transition_cycle: r.transition_cycle,
+        peak_em_current_a: r.peak_em_current_a,
+        s_mid: r.s_mid,
+    };
+    Ok((row, test))
+}
+
+/// A capacity that could not be evaluated.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{capacity_kwh} kWh: {source}")]
+pub struct CapacityError {
+    pub capacity_kwh: f64,
+    pub source: CdCsError,
+}
+
+/// The sweep of capacities, in parallel; rows in the order given.
+pub fn sweep(
+    vehicle: &Vehicle,
+    cycle: &Cycle,
+    capacities_kwh: &[f64],
+) -> Result<Vec<CapacityRow>, CapacityError> {
+    capacities_kwh
+        .par_iter()
+        .map(|&e| {
+            evaluate_capacity(vehicle, cycle, e)
+                .map(|(row, _)| row)
+                .map_err(|source| CapacityError {
+                    capacity_kwh: e,
+                    source,
+                })
+        })
+        .collect()
+}
+
+/// The one-shot estimate of eq. 4 and 5 from a tentative capacity's result.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Estimate {
+    pub capacity_tentative_kwh: f64,
+    pub co2_result_g_km: f64,
+    pub utility_factor_result: f64,
+    pub r_cda_result_km: f64,
+    pub utility_factor_target: f64,
+    pub r_cda_target_km: f64,
+    pub capacity_target_kwh: f64,
+}
+
+/// One verification run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Iteration {
+    pub capacity_kwh: f64,
+    pub co2_weighted_g_km: f64,
+    pub r_cda_km: f64,
+    pub utility_factor_r_cda: f64,
+}
+
+/// The capacity sized for a CO2 target.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TargetSizing {
+    pub estimate: Estimate,
+    pub iterations: Vec<Iteration>,
+    pub row: CapacityRow,
+    pub test: CdCsTest,
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TargetError {
+    #[error(transparent)]
+    Capacity(#[from] CapacityError),
+    #[error(
+        "a weighted CO2 of {target_g_km} g/km is out of reach: the largest allowed capacity, {max_kwh} kWh, gives {best_g_km:.1} g/km at best"
+    )]
+    Unreachable {
+        target_g_km: f64,
+        max_kwh: f64,
+        best_g_km: f64,
+    },
+    #[error(
+        "the capacity for {target_g_km} g/km did not settle within 1 g/km in {iterations} iterations (last {last_kwh:.2} kWh at {last_g_km:.2} g/km)"
+    )]
+    NoConvergence {
+        target_g_km: f64,
+        iterations: usize,
+        last_kwh: f64,
+        last_g_km: f64,
+    },
+}
+
+/// Eq. 4 then the inverse UF curve then eq. 5: the next capacity for a result.
+fn next_capacity(
+    capacity_kwh: f64,
+    row: &CapacityRow,
+    target_g_km: f64,
+) -> Option<(f64, f64, f64)> {
+    let phi_tar =
+        target_utility_factor(row.utility_factor_r_cda, row.co2_weighted_g_km, target_g_km);
+    let r_tar = distance_for_utility_factor_km(phi_tar)?;
+    Some((
+        phi_tar,
+        r_tar,
+        target_capacity_kwh(r_tar, row.r_cda_km, capacity_kwh),
+    ))
+}
+
+const MAX_ITERATIONS: usize = 12;
+
+/// Sizes the capacity for `target_g_km` from `tentative_kwh`, never above `max_kwh`.
+pub fn size_for_target(
+    vehicle: &Vehicle,
+    cycle: &Cycle,
+    tentative_kwh: f64,
+    target_g_km: f64,
+    max_kwh: f64,
+) -> Result<TargetSizing, TargetError> {
+    let eval = |e: f64| {
+        evaluate_capacity(vehicle, cycle, e).map_err(|source| CapacityError {
+            capacity_kwh: e,
+            source,
+        })
+    };
+    let (first, first_test) = eval(tentative_kwh)?;
+    let unreachable = |best_g_km: f64| TargetError::Unreachable {
+        target_g_km,
+        max_kwh,
+        best_g_km,
+    };
+    let (phi_tar, r_tar, e_tar) = match next_capacity(tentative_kwh, &first, target_g_km) {
+        Some(n) => n,
+        None => return Err(unreachable(eval(max_kwh)?.0.co2_weighted_g_km)),
+    };
+    let estimate = Estimate {
+        capacity_tentative_kwh: tentative_kwh,
+        co2_result_g_km: first.co2_weighted_g_km,
+        utility_factor_result: first.utility_factor_r_cda,
+        r_cda_result_km: first.r_cda_km,
+        utility_factor_target: phi_tar,
+        r_cda_target_km: r_tar,
+        capacity_target_kwh: e_tar,
+    };
+    let iteration = |row: &CapacityRow| Iteration {
+        capacity_kwh: row.capacity_kwh,
+        co2_weighted_g_km: row.co2_weighted_g_km,
+        r_cda_km: row.r_cda_km,
+        utility_factor_r_cda: row.utility_factor_r_cda,
+    };
+    let mut iterations = vec![iteration(&first)];
+    if (first.co2_weighted_g_km - target_g_km).abs() <= 1.0 {
+        return Ok(TargetSizing {
+            estimate,
+            iterations,
+            row: first,
+            test: first_test,
+        });
+    }
+    let mut e = e_tar.min(max_kwh);
+    for _ in 0..MAX_ITERATIONS {
+        let (row, test) = eval(e)?;
+        iterations.push(iteration(&row));
+        if (row.co2_weighted_g_km - target_g_km).abs() <= 1.0 {
+            return Ok(TargetSizing {
+                estimate,
+                iterations,
+                row,
+                test,
+            });
+        }
+        if e >= max_kwh && row.co2_weighted_g_km > target_g_km {
+            return Err(unreachable(row.co2_weighted_g_km));
+        }
+        e = match next_capacity(e, &row, target_g_km) {
+            Some((_, _, next)) => next.min(max_kwh),
+            None => return Err(unreachable(eval(max_kwh)?.0.co2_weighted_g_km)),
+        };
+    }
+    let last = iterations.last().expect("at least one iteration");
+    Err(TargetError::NoConvergence {
+        target_g_km,
+        iterations: iterations.len(),
+        last_kwh: last.capacity_kwh,
+        last_g_km: last.co2_weighted_g_km,
+    })
+}

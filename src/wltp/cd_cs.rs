@@ -1,0 +1,277 @@
+//! The charge-depleting + charge-sustaining test of an OVC hybrid (GTR 15 Annex 8; paper
+//! section 2 and 5.1.2), and its results by the regulation's formulas.
+//!
+//! Consecutive cycles from the fully charged battery with the SoC-hysteresis ECMS until the SoC
+//! reaches the S_mid band, then one charge-sustaining confirmation cycle (see
+//! [`run_cd_cs_test`]). The confirmation cycle's break-off and balance criteria are reported
+//! with the results.
+
+use serde::Serialize;
+
+use super::charge_sustaining::{CsCheck, tune_s};
+use super::ovc::{charge_depleting_range_km, equivalent_all_electric_range_km, weighted_value};
+use super::utility_factor::{phase_utility_factors, utility_factor};
+use crate::cycle::Cycle;
+use crate::demand::Demand;
+use crate::ems::equivalence::{Level, SPolicy};
+use crate::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
+use crate::vehicle::Vehicle;
+
+/// The most cycles a test may take before it is called infeasible.
+pub const MAX_CYCLES: usize = 40;
+
+/// One phase of the test.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PhaseResult {
+    /// 1-based cycle number.
+    pub cycle: usize,
+    pub phase: String,
+    pub distance_km: f64,
+    pub fuel_l_100km: f64,
+    pub co2_g_km: f64,
+    /// Delta E_REESS, Wh (negative when the battery gave energy).
+    pub electric_energy_wh: f64,
+    /// UF_j of eq. 2 for the phases up to the transition cycle; 0 after it.
+    pub utility_factor: f64,
+}
+
+/// The test's results (REFERENCE.md, paper eq. 1-3).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OvcResults {
+    pub transition_cycle: usize,
+    pub cycles_driven: usize,
+    pub s_mid: f64,
+    pub s_tuner_evaluations: usize,
+    pub co2_cs_g_km: f64,
+    pub fc_cs_l_100km: f64,
+    pub co2_weighted_g_km: f64,
+    pub fc_weighted_l_100km: f64,
+    /// Actual charge-depleting range, eq. 3.
+    pub r_cda_km: f64,
+    /// Charge-depleting cycle range: cycles 1..n.
+    pub r_cdc_km: f64,
+    pub eaer_km: f64,
+    /// phi(R_CDA).
+    pub utility_factor_r_cda: f64,
+    /// Sum of UF_j up to the transition cycle.
+    pub utility_factor_sum: f64,
+    /// Largest EM current at the pack's nominal voltage by eq. 7.
+    pub peak_em_current_a: f64,
+    pub electric_energy_cd_wh: f64,
+    pub confirmation: CsCheck,
+}
+
+/// The whole test.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CdCsTest {
+    /// Cycles 1..=n+1 with their traces.
+    pub cycles: Vec<Run>,
+    pub phases: Vec<PhaseResult>,
+    pub results: OvcResults,
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CdCsError {
+    #[error(transparent)]
+    Miss(#[from] TraceMiss),
+    #[error(
+        "the charge-depleting test did not reach the S_mid band in {MAX_CYCLES} cycles: the SoC stays above soc_max_1"
+    )]
+    NeverSustains,
+    #[error("no S_mid sustains charge in the confirmation cycle: {0}")]
+    Tune(String),
+}
+
+/// Runs the test on `vehicle` over consecutive `cycle`s with the demand for its mass.
+///
+/// Charge-depleting cycles are driven from the spec's initial SoC until the SoC reaches the
+/// S_mid band (soc_max_1, the paper's 25 %); the cycle in which it does is the transition cycle
+/// n, and one charge-sustaining confirmation cycle n+1 follows (paper 5.1.2). S_mid, which acts
+/// in both, is tuned so that the confirmation cycle ends at its starting battery energy (the
+/// balance criterion).
+pub fn run_cd_cs_test(
+    vehicle: &Vehicle,
+    cycle: &Cycle,
+    demand: &Demand,
+) -> Result<CdCsTest, CdCsError> {
+    let drive = &vehicle.drive;
+    let phases = cycle.phases.len();
+    let options = Options {
+        allow_misses: false,
+        keep_trace: true,
+    };
+    let base = drive.ecms.policy;
+    let soc = drive.soc_initial;
+    let mut state = Start {
+        soc,
+        level: base.initial_level(soc),
+    };
+    // Cycles at S_low throughout: independent of S_mid.
+    let mut cycles = Vec::new();
+    loop {
+        if cycles.len() >= MAX_CYCLES {
+            return Err(CdCsError::NeverSustains);
+        }
+        let run = simulate(vehicle, demand, phases, Manager::Ecms(base), state, options)?;
+        if run.end.level != Level::Low || run.records.iter().any(|r| r.s != base_low(base)) {
+            break;
+        }
+        state = run.end;
+        cycles.push(run);
+    }
+    let transition_start = state;
+    let run_with = |s_mid: f64, from: Start| {
+        simulate(
+            vehicle,
+            demand,
+            phases,
+            Manager::Ecms(base.with_sustaining_s(s_mid)),
+            from,
+            options,
+        )
+    };
+    // Transition and confirmation cycles, both at S_mid.
+    let pair = |s_mid: f64| -> Result<(Run, Run), TraceMiss> {
+        let transition = run_with(s_mid, transition_start)?;
+        let confirmation = run_with(s_mid, transition.end)?;
+        Ok((transition, confirmation))
+    };
+    let tuned = tune_s(
+        |s| pair(s).map(|(_, c)| c),
+        drive.ecms.s_search_min,
+        drive.ecms.s_search_max,
+        phases,
+    )
+    .map_err(|e| match e {
+        super::charge_sustaining::TuneError::Miss(m) => CdCsError::Miss(m),
+        other => CdCsError::Tune(other.to_string()),
+    })?;
+    let (s_mid, evaluations) = (tuned.s, tuned.evaluations);
+    let (transition, confirmation) = pair(s_mid)?;
+    cycles.push(transition);
+    cycles.push(confirmation);
+    let (results, phase_results) = evaluate(vehicle, cycle, demand, &cycles, s_mid, evaluations);
+    Ok(CdCsTest {
+        cycles,
+        phases: phase_results,
+        results,
+    })
+}
+
+fn base_low(policy: SPolicy) -> f64 {
+    match policy {
+        SPolicy::Constant(s) => s,
+        SPolicy::Hysteresis(h) => h.s_low,
+    }
+}
+
+/// The regulation's results from the cycles 1..=n+1 of a test.
+fn evaluate(
+    vehicle: &Vehicle,
+    cycle: &Cycle,
+    demand: &Demand,
+    cycles: &[Run],
+    s_mid: f64,
+    evaluations: usize,
+) -> (OvcResults, Vec<PhaseResult>) {
+    let fuel = &vehicle.engine.fuel;
+    let km = |m: f64| m / 1000.0;
+    let co2 = |t: &crate::sim::Totals| {
+        if t.distance_m > 0.0 {
+            fuel.co2_g(t.fuel_g) / km(t.distance_m)
+        } else {
+            0.0
+        }
+    };
+    let fc = |t: &crate::sim::Totals| {
+        if t.distance_m > 0.0 {
+            100.0 * fuel.litres(t.fuel_g) / km(t.distance_m)
+        } else {
+            0.0
+        }
+    };
+    let confirmation = cycles.last().expect("a test has cycles");
+    let n = cycles.len() - 1;
+    let cd = &cycles[..n];
+    let co2_cs = co2(&confirmation.totals);
+    let fc_cs = fc(&confirmation.totals);
+    // eq. 2 over the phases of cycles 1..n
+    let cd_phase_km: Vec<f64> = cd
+        .iter()
+        .flat_map(|r| r.phases.iter().map(|t| km(t.distance_m)))
+        .collect();
+    let ufs = phase_utility_factors(&cd_phase_km);
+    let cd_phase_co2: Vec<f64> = cd.iter().flat_map(|r| r.phases.iter().map(co2)).collect();
+    let cd_phase_fc: Vec<f64> = cd.iter().flat_map(|r| r.phases.iter().map(fc)).collect();
+    // eq. 3
+    let d_before: Vec<f64> = cd[..n - 1]
+        .iter()
+        .map(|r| km(r.totals.distance_m))
+        .collect();
+    let transition = &cd[n - 1];
+    let co2_avg_before = if n > 1 {
+        cd[..n - 1].iter().map(|r| co2(&r.totals)).sum::<f64>() / (n - 1) as f64
+    } else {
+        0.0
+    };
+    let r_cda = charge_depleting_range_km(
+        &d_before,
+        co2_cs,
+        co2(&transition.totals),
+        co2_avg_before,
+        km(transition.totals.distance_m),
+    );
+    let cd_totals = crate::sim::Totals::sum(cd.iter().map(|r| &r.totals));
+    let r_cdc = km(cd_totals.distance_m);
+    let battery = &vehicle.drive.battery;
+    let motor = &vehicle.drive.motor;
+    let v_nom = battery.nominal_voltage_v();
+    let r = battery.resistance_ohm(true);
+    let peak_em_current_a = cycles
+        .iter()
+        .flat_map(|run| run.records.iter())
+        .map(|rec| {
+            let p = motor.electric_power_w(rec.em_speed_rad_s, rec.em_torque_nm);
+            (v_nom - (v_nom * v_nom - 4.0 * r * p).max(0.0).sqrt()) / (2.0 * r)
+        })
+        .fold(0.0, f64::max);
+    let mut phases = Vec::new();
+    let mut k = 0;
+    for (c, run) in cycles.iter().enumerate() {
+        for (p, t) in cycle.phases.iter().zip(&run.phases) {
+            phases.push(PhaseResult {
+                cycle: c + 1,
+                phase: p.name.clone(),
+                distance_km: km(t.distance_m),
+                fuel_l_100km: fc(t),
+                co2_g_km: co2(t),
+                electric_energy_wh: t.ress_energy_change_wh,
+                utility_factor: if c < n { ufs[k] } else { 0.0 },
+            });
+            k += 1;
+        }
+    }
+    let results = OvcResults {
+        transition_cycle: n,
+        cycles_driven: cycles.len(),
+        s_mid,
+        s_tuner_evaluations: evaluations,
+        co2_cs_g_km: co2_cs,
+        fc_cs_l_100km: fc_cs,
+        co2_weighted_g_km: weighted_value(&ufs, &cd_phase_co2, co2_cs),
+        fc_weighted_l_100km: weighted_value(&ufs, &cd_phase_fc, fc_cs),
+        r_cda_km: r_cda,
+        r_cdc_km: r_cdc,
+        eaer_km: equivalent_all_electric_range_km(co2_cs, co2(&cd_totals), r_cdc),
+        utility_factor_r_cda: utility_factor(r_cda),
+        utility_factor_sum: ufs.iter().sum(),
+        peak_em_current_a,
+        electric_energy_cd_wh: cd_totals.ress_energy_change_wh,
+        confirmation: CsCheck::new(
+            &confirmation.totals,
+            demand.cycle_energy_j(),
+            cycle.phases.len(),
+        ),
+    };
+    (results, phases)
+}
