@@ -9,8 +9,8 @@ use hevsize::report::plot::{Chart, PALETTE};
 use hevsize::report::trace::trace_csv;
 use hevsize::sim::{Manager, Options, Start, simulate};
 use hevsize::sizing::capacity::{
-    CapacityRow, EmRequirement, Estimate, Iteration, LocusPoint, TargetError, battery_for_capacity,
-    em_requirement, ice_torque_locus, size_for_target, sweep,
+    CapacityRow, EmRequirement, Estimate, Iteration, LinearFit, LocusPoint, TargetError,
+    battery_for_capacity, em_requirement, ice_torque_locus, linear_fit, size_for_target, sweep,
 };
 use hevsize::sizing::ev_performance::{
     EvPerformance, TractionPoint, ev_performance, traction_curve,
@@ -35,6 +35,9 @@ struct Summary {
     battery: BatteryOut,
     pack: PackDesign,
     wltp: OvcResults,
+    /// R_CDA against capacity over the sweep (paper: linear).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    range_fit_km_per_kwh: Option<LinearFit>,
     sweep: Vec<CapacityRow>,
 }
 
@@ -229,6 +232,12 @@ pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
         },
         pack,
         wltp: target.test.results.clone(),
+        range_fit_km_per_kwh: linear_fit(
+            &rows
+                .iter()
+                .map(|r| (r.capacity_kwh, r.r_cda_km))
+                .collect::<Vec<_>>(),
+        ),
         sweep: rows,
     };
 

@@ -301,3 +301,73 @@ pub fn size_for_target(
         last_g_km: last.co2_weighted_g_km,
     })
 }
+
+/// A straight line fitted by least squares, with its coefficient of determination.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LinearFit {
+    pub slope: f64,
+    pub intercept: f64,
+    pub r_squared: f64,
+}
+
+/// Least-squares line through `(x, y)` (the normal equations of `[x 1] [a b]' = y`); `None`
+/// for fewer than two distinct x.
+pub fn linear_fit(points: &[(f64, f64)]) -> Option<LinearFit> {
+    let n = points.len();
+    let a = nalgebra::DMatrix::from_fn(n, 2, |i, j| if j == 0 { points[i].0 } else { 1.0 });
+    let y = nalgebra::DVector::from_iterator(n, points.iter().map(|p| p.1));
+    let ata = a.transpose() * &a;
+    let coef = ata.lu().solve(&(a.transpose() * &y))?;
+    let mean = y.mean();
+    let ss_tot: f64 = y.iter().map(|v| (v - mean).powi(2)).sum();
+    let ss_res: f64 = (&a * &coef - &y).iter().map(|r| r * r).sum();
+    (ss_tot > 0.0).then(|| LinearFit {
+        slope: coef[0],
+        intercept: coef[1],
+        r_squared: 1.0 - ss_res / ss_tot,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn linear_fit_by_hand() {
+        // y = 2x + 1 exactly, then with one point off: (0,1) (1,3) (2,5) (3,8)
+        let f = linear_fit(&[(0.0, 1.0), (1.0, 3.0), (2.0, 5.0)]).unwrap();
+        assert_relative_eq!(f.slope, 2.0, epsilon = 1e-12);
+        assert_relative_eq!(f.intercept, 1.0, epsilon = 1e-12);
+        assert_relative_eq!(f.r_squared, 1.0, epsilon = 1e-12);
+        let g = linear_fit(&[(0.0, 1.0), (1.0, 3.0), (2.0, 5.0), (3.0, 8.0)]).unwrap();
+        // slope 2.3, intercept 0.8; residuals 0.2 -0.1 -0.4 0.3: SS_res 0.3, SS_tot 26.75
+        assert_relative_eq!(g.slope, 2.3, epsilon = 1e-12);
+        assert_relative_eq!(g.intercept, 0.8, epsilon = 1e-12);
+        assert_relative_eq!(g.r_squared, 1.0 - 0.3 / 26.75, epsilon = 1e-12);
+        assert!(linear_fit(&[(1.0, 1.0), (1.0, 2.0)]).is_none());
+    }
+
+    #[test]
+    fn em_requirement_covers_the_largest_power() {
+        let locus = [
+            LocusPoint {
+                time_s: 1.0,
+                speed_rad_s: 200.0,
+                torque_nm: 300.0,
+            },
+            LocusPoint {
+                time_s: 2.0,
+                speed_rad_s: 300.0,
+                torque_nm: 250.0,
+            },
+        ];
+        let r = em_requirement(&locus).unwrap();
+        assert_eq!(
+            (r.peak_torque_nm, r.speed_at_peak_torque_rad_s),
+            (300.0, 200.0)
+        );
+        // 75 kW at 300 rad/s: the base speed rises to 75000 / 300 = 250 rad/s
+        assert_relative_eq!(r.base_speed_rad_s, 250.0, epsilon = 1e-12);
+    }
+}
