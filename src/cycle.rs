@@ -141,7 +141,7 @@ impl Cycle {
                 "no speed column: name it `speed_kmh` or `speed_m_s`".into(),
             )
         })?;
-        let mut time_s = Vec::new();
+        let mut time_s: Vec<f64> = Vec::new();
         let mut speed_m_s = Vec::new();
         let mut phase_names: Vec<String> = Vec::new();
         for record in reader.records() {
@@ -169,6 +169,14 @@ impl Cycle {
                 return Err(err(
                     line,
                     format!("negative speed {v}: speeds must be >= 0"),
+                ));
+            }
+            if let Some(&last) = time_s.last()
+                && !(t - last).is_finite()
+            {
+                return Err(err(
+                    line,
+                    format!("time {t} s is too far from the previous sample ({last} s)"),
                 ));
             }
             if let Some(&last) = time_s.last()

@@ -59,6 +59,18 @@ pub fn locate(axis: &[f64], x: f64) -> (usize, f64) {
     (i, (x - axis[i]) / (axis[i + 1] - axis[i]))
 }
 
+/// `a + w (b - a)` for `w` in [0, 1]: exactly `a` and `b` at the ends and never outside them.
+#[inline]
+fn lerp(a: f64, b: f64, w: f64) -> f64 {
+    if w == 0.0 {
+        a
+    } else if w == 1.0 {
+        b
+    } else {
+        (a + w * (b - a)).clamp(a.min(b), a.max(b))
+    }
+}
+
 /// y(x) by linear interpolation, clamped at both ends.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table1 {
@@ -90,7 +102,7 @@ impl Table1 {
     #[inline]
     pub fn eval(&self, x: f64) -> f64 {
         let (i, w) = locate(&self.x, x);
-        self.y[i] + w * (self.y[i + 1] - self.y[i])
+        lerp(self.y[i], self.y[i + 1], w)
     }
 
     /// The same curve with every value multiplied by `factor`.
@@ -174,9 +186,7 @@ impl Table2 {
         let z01 = self.z[(i, j + 1)];
         let z10 = self.z[(i + 1, j)];
         let z11 = self.z[(i + 1, j + 1)];
-        let lo = z00 + wy * (z01 - z00);
-        let hi = z10 + wy * (z11 - z10);
-        lo + wx * (hi - lo)
+        lerp(lerp(z00, z01, wy), lerp(z10, z11, wy), wx)
     }
 
     /// The largest value of the table.

@@ -52,24 +52,23 @@ pub fn equivalent_consumption_g_s(fuel_rate_g_s: f64, s: f64, electric_equivalen
 
 impl Ecms<'_> {
     /// Whether the battery can supply (or take) the EM's electrical power plus the auxiliaries
-    /// for this step without leaving its current limits or its SoC window (eq. 10). A candidate
-    /// without EM torque is held only to the current limits: the auxiliaries and a spinning
-    /// machine's idle losses draw on the battery whatever the controller decides.
+    /// for this step without leaving its current limits or its SoC window (eq. 10). With
+    /// `window` false only the current limits count.
     #[inline]
     fn battery_allows(
         &self,
         ocv_v: f64,
         soc: f64,
         dt_s: f64,
-        em_torque_nm: f64,
         em_power_w: f64,
+        window: bool,
     ) -> bool {
         let b = self.battery;
         match b.current_at_ocv_a(ocv_v, em_power_w + self.auxiliary_power_w) {
             Ok(i) => {
                 let next = b.soc_after(soc, i, dt_s);
                 let leaves_window = (i > 0.0 && next < b.soc_min) || (i < 0.0 && next > b.soc_max);
-                b.current_allowed(i) && (em_torque_nm == 0.0 || !leaves_window)
+                b.current_allowed(i) && !(window && leaves_window)
             }
             Err(_) => false,
         }
@@ -106,7 +105,7 @@ impl Ecms<'_> {
             for k in 0..n {
                 let t_em = t_lo * (1.0 - k as f64 / (n - 1) as f64);
                 let p_em = self.motor.electric_power_w(w, t_em);
-                if t_em == 0.0 || self.battery_allows(ocv_v, soc, dt, t_em, p_em) {
+                if t_em == 0.0 || self.battery_allows(ocv_v, soc, dt, p_em, true) {
                     let cost = s * equivalent_fuel_rate_g_s(p_em, lhv, eta_max);
                     consider(
                         cost,
@@ -120,10 +119,63 @@ impl Ecms<'_> {
             return Ok(best.map(|(_, split)| split).unwrap_or(off));
         }
 
+        // Traction: inside the SoC window if any candidate allows it; else, as a last resort,
+        // the engine alone with the EM at zero torque, since the auxiliaries and the spinning
+        // machine's idle losses draw on the battery whatever the controller decides.
+        let traction = |window: bool| self.best_traction(step, soc, s, ocv_v, window);
+        traction(true)
+            .or_else(|| traction(false))
+            .ok_or_else(|| Shortfall {
+                available_nm: self.traction_limit_nm(w),
+            })
+    }
+
+    /// The most shaft torque engine and EM can give at a speed.
+    fn traction_limit_nm(&self, w: f64) -> f64 {
+        let engine = self.engine;
+        let engine_runs = w >= engine.idle_speed_rad_s && w <= engine.max_speed_rad_s();
+        let ice_max = if engine_runs {
+            engine.max_torque_nm(w)
+        } else {
+            0.0
+        };
+        ice_max + self.motor.max_torque_nm(w)
+    }
+
+    /// The traction candidate of least equivalent consumption, if any is allowed.
+    fn best_traction(
+        &self,
+        step: &StepDemand,
+        soc: f64,
+        s: f64,
+        ocv_v: f64,
+        window: bool,
+    ) -> Option<Split> {
+        let off = Split {
+            engine_on: false,
+            engine_torque_nm: 0.0,
+            em_torque_nm: 0.0,
+        };
+        let (t_req, w, dt) = (
+            step.shaft_torque_nm,
+            step.shaft_speed_rad_s,
+            step.duration_s,
+        );
+        let lhv = self.engine.fuel.lower_heating_value_j_kg;
+        let eta_max = self.settings.ice_max_efficiency;
+        let em_max = self.motor.max_torque_nm(w);
+        let n = self.settings.torque_grid_points;
+        let mut best: Option<(f64, Split)> = None;
+        let mut consider = |cost: f64, split: Split| {
+            if best.is_none_or(|(c, _)| cost < c) {
+                best = Some((cost, split));
+            }
+        };
         // Traction. Engine off, K0 open: the EM alone, up to the pure-electric speed limit.
-        if t_req <= em_max && step.speed_m_s <= self.settings.electric_drive_max_speed_m_s {
+        if window && t_req <= em_max && step.speed_m_s <= self.settings.electric_drive_max_speed_m_s
+        {
             let p_em = self.motor.electric_power_w(w, t_req);
-            if self.battery_allows(ocv_v, soc, dt, t_req, p_em) {
+            if self.battery_allows(ocv_v, soc, dt, p_em, window) {
                 consider(
                     s * equivalent_fuel_rate_g_s(p_em, lhv, eta_max),
                     Split {
@@ -149,7 +201,7 @@ impl Ecms<'_> {
                     return;
                 }
                 let p_em = self.motor.electric_power_w(w, t_em);
-                if !self.battery_allows(ocv_v, soc, dt, t_em, p_em) {
+                if !self.battery_allows(ocv_v, soc, dt, p_em, window) {
                     return;
                 }
                 let fuel = engine.fuel_rate_on_row_g_s(row, w, t_ice);
@@ -167,15 +219,15 @@ impl Ecms<'_> {
                     },
                 );
             };
-            for k in 0..n {
-                try_em(-em_max + 2.0 * em_max * k as f64 / (n - 1) as f64);
-            }
             try_em(0.0);
-            try_em(t_req - ice_max);
+            if window {
+                for k in 0..n {
+                    try_em(-em_max + 2.0 * em_max * k as f64 / (n - 1) as f64);
+                }
+                try_em(t_req - ice_max);
+            }
         }
-        best.map(|(_, split)| split).ok_or(Shortfall {
-            available_nm: ice_max + em_max,
-        })
+        best.map(|(_, split)| split)
     }
 }
 

@@ -5,11 +5,9 @@
 //! - Balance: no correction is needed when |Delta E_REESS| is at most 0.5 % of the fuel energy
 //!   (4-phase WLTC; 1 % for 3 phases, 1.5 % for 2 phases).
 //!
-//! The search brackets `s` in the spec's range (the ends, else a geometric scan inside it) and
-//! closes the bracket by the Illinois variant of
-//! regula falsi on the battery energy change, which rises with `s` (a dearer electricity charges
-//! more). It stops when the change is within a tenth of the balance allowance, or the bracket has
-//! collapsed; the best run found must meet the balance criterion.
+//! The search ([`tune_s`]) looks for the `s` at which the battery stops depleting: the battery
+//! energy change rises with `s` (a dearer electricity charges more), by steps where the ECMS
+//! changes its choices.
 
 use crate::demand::Demand;
 use crate::sim::{Run, Totals, TraceMiss};
@@ -35,8 +33,9 @@ pub struct CsCheck {
     /// |Delta E_REESS| / E_fuel; absent when no fuel was burnt.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub change_to_fuel: Option<f64>,
-    /// |Delta E_REESS| / E_cycle.
-    pub change_to_cycle: f64,
+    /// |Delta E_REESS| / E_cycle; absent for a cycle that asks no traction.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub change_to_cycle: Option<f64>,
     pub balance_limit: f64,
     pub balanced: bool,
     pub break_off: bool,
@@ -48,7 +47,7 @@ impl CsCheck {
         let fuel_wh = totals.fuel_energy_j / 3600.0;
         let cycle_wh = cycle_energy_j / 3600.0;
         let change_to_fuel = (fuel_wh > 0.0).then(|| change.abs() / fuel_wh);
-        let change_to_cycle = change.abs() / cycle_wh.max(f64::MIN_POSITIVE);
+        let change_to_cycle = (cycle_wh > 0.0).then(|| change.abs() / cycle_wh);
         let limit = balance_fraction(phases);
         CsCheck {
             ress_energy_change_wh: change,
@@ -59,7 +58,7 @@ impl CsCheck {
             balance_limit: limit,
             // Without fuel, only a battery that ends where it started is balanced.
             balanced: change_to_fuel.map_or(change == 0.0, |r| r <= limit),
-            break_off: change_to_cycle < BREAK_OFF_FRACTION,
+            break_off: change_to_cycle.map_or(change == 0.0, |r| r < BREAK_OFF_FRACTION),
         }
     }
 
@@ -100,13 +99,22 @@ pub enum TuneError {
     Miss(#[from] TraceMiss),
 }
 
-/// Bisection steps towards the smallest balanced `s` when no sign change brackets one.
-const BOUNDARY_STEPS: usize = 12;
+/// Points of the geometric scan of `[s_min, s_max]`, ends included.
+const SCAN_POINTS: usize = 9;
 
-/// Interior points tried when the ends of the range do not bracket a sustaining `s`.
-const SCAN_POINTS: usize = 15;
+/// Bisection stops when the bracket is this narrow, relative to `s`.
+const RELATIVE_WIDTH: f64 = 1e-3;
 
-/// Finds `s` in `[s_min, s_max]` for which `run_at(s)` is balanced; `phases` sets the allowance.
+/// Finds the `s` in `[s_min, s_max]` that sustains charge for `run_at(s)`; `phases` sets the
+/// balance allowance.
+///
+/// A geometric scan of the range looks for the first `s` at which the battery energy change
+/// turns from negative to non-negative, preferring a pair of runs held at that one `s` all
+/// through: a hysteresis policy can also balance a cycle by switching between its levels (S_mid
+/// and S_high below the sustaining `s`, S_mid and S_low above it), which the paper's tuning of
+/// S_mid does not mean. Bisection narrows that bracket to 0.1 % of `s`, and the end of smaller
+/// change must meet the balance criterion; where the ECMS jumps across the allowance there, the
+/// next crossing is tried, then the first balanced scan point.
 pub fn tune_s(
     mut run_at: impl FnMut(f64) -> Result<Run, TraceMiss>,
     s_min: f64,
@@ -114,118 +122,106 @@ pub fn tune_s(
     phases: usize,
 ) -> Result<Tuned, TuneError> {
     let limit = balance_fraction(phases);
-    let residual = |run: &Run| run.totals.ress_energy_change_wh;
-    let allowance = |run: &Run| limit * run.totals.fuel_energy_j / 3600.0;
     let mut evaluations = 0;
-    let mut eval = |s: f64| -> Result<(f64, Run), TraceMiss> {
+    let mut eval = |s: f64| -> Result<Point, TraceMiss> {
         evaluations += 1;
         let run = run_at(s)?;
-        Ok((residual(&run), run))
+        let change_wh = run.totals.ress_energy_change_wh;
+        let balanced = change_wh.abs() <= limit * run.totals.fuel_energy_j / 3600.0;
+        // Whether every step ran at this s (true when no trace was kept).
+        let held = run.records.iter().all(|r| r.s == s);
+        Ok(Point {
+            s,
+            change_wh,
+            balanced,
+            held,
+            run,
+        })
     };
-    let (mut a, (mut fa, run_a)) = (s_min, eval(s_min)?);
-    let (mut b, (mut fb, run_b)) = (s_max, eval(s_max)?);
-    let (change_at_min_wh, change_at_max_wh) = (fa, fb);
-    let mut best = if fa.abs() <= fb.abs() {
-        (a, run_a)
-    } else {
-        (b, run_b)
+    let scan = (0..SCAN_POINTS)
+        .map(|k| eval(s_min * (s_max / s_min).powf(k as f64 / (SCAN_POINTS - 1) as f64)))
+        .collect::<Result<Vec<_>, _>>()?;
+    let crossings: Vec<usize> = {
+        let crossing_at = |k: &usize, held_only: bool| {
+            let (a, b) = (&scan[*k], &scan[*k + 1]);
+            a.change_wh < 0.0 && b.change_wh >= 0.0 && (!held_only || (a.held && b.held))
+        };
+        let ks: Vec<usize> = (0..SCAN_POINTS - 1).collect();
+        let held = ks.iter().copied().filter(|k| crossing_at(k, true));
+        let any = ks.iter().copied().filter(|k| crossing_at(k, false));
+        held.chain(any).collect()
     };
-    if fa.signum() == fb.signum() && fa.abs() > allowance(&best.1) {
-        // No sign change at the ends (a policy whose bands the SoC leaves at high s, for one):
-        // look for one inside, on a geometric scan of the range.
-        let mut bracket = None;
-        let mut first_balanced = None;
-        let (mut prev_s, mut prev_f) = (a, fa);
-        for k in 1..=SCAN_POINTS {
-            let s = s_min * (s_max / s_min).powf(k as f64 / (SCAN_POINTS + 1) as f64);
-            let (fs, run) = eval(s)?;
-            if fs.signum() != prev_f.signum() {
-                bracket = Some(((prev_s, prev_f), (s, fs)));
-                break;
-            }
-            if fs.abs() <= allowance(&run) {
-                first_balanced = Some((prev_s, s, run));
-                break;
-            }
-            if fs.abs() < residual(&best.1).abs() {
-                best = (s, run);
-            }
-            (prev_s, prev_f) = (s, fs);
-        }
-        match (bracket, first_balanced) {
-            (Some(((lo, flo), (hi, fhi))), _) => {
-                (a, fa, b, fb) = (lo, flo, hi, fhi);
-            }
-            (None, Some((mut lo, mut hi, mut run))) => {
-                // Balanced without a sign change: the smallest balanced s, where S_mid itself
-                // starts to sustain, by bisection on the criterion.
-                for _ in 0..BOUNDARY_STEPS {
-                    let mid = 0.5 * (lo + hi);
-                    let (fm, run_mid) = eval(mid)?;
-                    if fm.abs() <= allowance(&run_mid) {
-                        (hi, run) = (mid, run_mid);
-                    } else {
-                        lo = mid;
-                    }
-                }
-                return Ok(Tuned {
-                    s: hi,
-                    run,
-                    evaluations,
-                });
-            }
-            (None, None) if residual(&best.1).abs() <= allowance(&best.1) => {}
-            (None, None) => {
-                return Err(TuneError::NotBracketed {
-                    s_min,
-                    s_max,
-                    change_at_min_wh,
-                    change_at_max_wh,
-                });
+    // Each bracketed crossing in turn, then the balanced scan points.
+    let mut found: Option<Point> = None;
+    let mut closest: Option<(f64, f64, f64)> = None;
+    for &k in &crossings {
+        let (mut lo, mut hi) = (scan[k].s, scan[k + 1].s);
+        let (mut lo_p, mut hi_p) = (eval(lo)?, eval(hi)?);
+        while hi - lo > RELATIVE_WIDTH * hi {
+            let mid = eval(0.5 * (lo + hi))?;
+            if mid.change_wh >= 0.0 {
+                hi = mid.s;
+                hi_p = mid;
+            } else {
+                lo = mid.s;
+                lo_p = mid;
             }
         }
-    }
-    let mut side = 0;
-    for _ in 0..60 {
-        if residual(&best.1).abs() <= 0.1 * allowance(&best.1) || (b - a) < 1e-9 * (1.0 + b.abs()) {
+        let best = if lo_p.change_wh.abs() < hi_p.change_wh.abs() {
+            lo_p
+        } else {
+            hi_p
+        };
+        if best.balanced {
+            found = Some(best);
             break;
         }
-        let s = ((a * fb - b * fa) / (fb - fa)).clamp(a.min(b), a.max(b));
-        let s = if s == a || s == b { 0.5 * (a + b) } else { s };
-        let (fs, run) = eval(s)?;
-        if fs.abs() < residual(&best.1).abs() {
-            best = (s, run);
-        }
-        if fs.signum() == fb.signum() {
-            b = s;
-            fb = fs;
-            if side == 1 {
-                fa *= 0.5;
-            }
-            side = 1;
-        } else {
-            a = s;
-            fa = fs;
-            if side == -1 {
-                fb *= 0.5;
-            }
-            side = -1;
+        let share = best.change_wh.abs() / (best.run.totals.fuel_energy_j / 3600.0);
+        if closest.is_none_or(|c| share < c.2) {
+            closest = Some((best.s, best.change_wh, share));
         }
     }
-    let (s, run) = best;
-    let change = residual(&run);
-    if change.abs() > allowance(&run) {
-        let share = 100.0 * change.abs() / (run.totals.fuel_energy_j / 3600.0);
-        return Err(TuneError::NotBalanced {
-            s,
-            change_wh: change,
-            share,
-            limit: 100.0 * limit,
-        });
-    }
+    let best = match found {
+        Some(p) => p,
+        None => match scan
+            .iter()
+            .position(|p| p.balanced && p.held)
+            .or_else(|| scan.iter().position(|p| p.balanced))
+        {
+            Some(pick) => scan
+                .into_iter()
+                .nth(pick)
+                .expect("the index is in the scan"),
+            None => {
+                return Err(match closest {
+                    Some((s, change_wh, share)) => TuneError::NotBalanced {
+                        s,
+                        change_wh,
+                        share: 100.0 * share,
+                        limit: 100.0 * limit,
+                    },
+                    None => TuneError::NotBracketed {
+                        s_min,
+                        s_max,
+                        change_at_min_wh: scan[0].change_wh,
+                        change_at_max_wh: scan[SCAN_POINTS - 1].change_wh,
+                    },
+                });
+            }
+        },
+    };
     Ok(Tuned {
-        s,
-        run,
+        s: best.s,
+        run: best.run,
         evaluations,
     })
+}
+
+/// One evaluation of the search.
+struct Point {
+    s: f64,
+    change_wh: f64,
+    balanced: bool,
+    held: bool,
+    run: Run,
 }
