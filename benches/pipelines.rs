@@ -25,6 +25,11 @@ fn power_p2_mhev() {
     run(&["power", "--vehicle", "{vehicles}p2_mhev.toml"]);
 }
 
+#[divan::bench(sample_count = 10)]
+fn capacity_p2_phev() {
+    run(&["capacity", "--vehicle", "{vehicles}p2_phev.toml"]);
+}
+
 #[divan::bench(sample_count = 20)]
 fn simulate_tune_cs_p2_mhev() {
     run(&[
