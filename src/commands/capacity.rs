@@ -18,7 +18,7 @@ use hevsize::sizing::ev_performance::{
 use hevsize::sizing::pack::{PackDesign, design_pack};
 use hevsize::wltp::cd_cs::{CdCsError, CdCsTest, OvcResults, PhaseResult};
 
-use super::{Failure, load, out_dir, to_json, to_toml};
+use super::{Failure, Header, Progress, load, out_dir, to_json, to_toml};
 use crate::cli::CapacityArgs;
 
 #[derive(Debug, Serialize)]
@@ -43,10 +43,8 @@ struct Summary {
 
 #[derive(Debug, Serialize)]
 struct Input {
-    vehicle_file: String,
-    spec_fingerprint: String,
-    vehicle_name: String,
-    cycle: String,
+    #[serde(flatten)]
+    header: Header,
     target_co2_g_km: f64,
     tentative_kwh: f64,
     max_kwh: f64,
@@ -124,15 +122,10 @@ pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
     check_args(args)?;
     let loaded = load(&args.common)?;
     let (vehicle, cycle) = (&loaded.vehicle, &loaded.cycle);
-    let progress = !args.common.quiet && std::io::IsTerminal::is_terminal(&std::io::stderr());
-    let say = |msg: &str| {
-        if progress {
-            errln!("{msg}");
-        }
-    };
+    let progress = Progress::new(&args.common);
 
     // 1. The ICE-only run and the EM from its torque locus.
-    say("capacity: ICE-only run and torque locus");
+    progress.say("capacity: ICE-only run and torque locus");
     let ice_demand = Demand::new(vehicle, cycle, 0.0);
     let soc = vehicle.drive.soc_initial;
     let start = Start {
@@ -159,7 +152,7 @@ pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
     let sized = vehicle.with_motor(motor.clone());
 
     // 2. Electric performance with the tentative battery.
-    say("capacity: electric performance");
+    progress.say("capacity: electric performance");
     let tentative_kwh = args
         .tentative_kwh
         .unwrap_or(vehicle.drive.battery.nominal_energy_wh() / 1e3);
@@ -174,13 +167,13 @@ pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
     let curve = traction_curve(&with_tentative, (curve_top + 20.0).min(300.0), 1.0);
 
     // 3-5. The target sizing and the sweep.
-    say("capacity: sizing for the CO2 target");
+    progress.say("capacity: sizing for the CO2 target");
     let target = size_for_target(&sized, cycle, tentative_kwh, args.target_co2, args.max_kwh)
         .map_err(|e| match e {
             TargetError::Capacity(c) => cd_failure(c.source),
             other => Failure::Infeasible(other.to_string()),
         })?;
-    say("capacity: sweep");
+    progress.say("capacity: sweep");
     let rows = sweep(&sized, cycle, &args.sweep).map_err(|e| cd_failure(e.source))?;
 
     // 6. The pack for the sized capacity.
@@ -197,10 +190,7 @@ pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
         command: "capacity",
         hevsize_version: env!("CARGO_PKG_VERSION"),
         input: Input {
-            vehicle_file: args.common.vehicle.display().to_string(),
-            spec_fingerprint: loaded.fingerprint.clone(),
-            vehicle_name: vehicle.name.clone(),
-            cycle: cycle.name.clone(),
+            header: loaded.header(&args.common),
             target_co2_g_km: args.target_co2,
             tentative_kwh,
             max_kwh: args.max_kwh,

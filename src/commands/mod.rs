@@ -58,6 +58,41 @@ pub struct Loaded {
     pub cycle: Cycle,
 }
 
+/// What every summary's `input` table starts with.
+#[derive(Debug, serde::Serialize)]
+pub struct Header {
+    pub vehicle_file: String,
+    pub spec_fingerprint: String,
+    pub vehicle_name: String,
+    pub cycle: String,
+}
+
+impl Loaded {
+    pub fn header(&self, common: &CommonArgs) -> Header {
+        Header {
+            vehicle_file: common.vehicle.display().to_string(),
+            spec_fingerprint: self.fingerprint.clone(),
+            vehicle_name: self.vehicle.name.clone(),
+            cycle: self.cycle.name.clone(),
+        }
+    }
+}
+
+/// Progress lines on stderr, shown only when it is a terminal and not `--quiet`.
+pub struct Progress(bool);
+
+impl Progress {
+    pub fn new(common: &CommonArgs) -> Self {
+        Self(!common.quiet && std::io::IsTerminal::is_terminal(&std::io::stderr()))
+    }
+
+    pub fn say(&self, msg: &str) {
+        if self.0 {
+            errln!("{msg}");
+        }
+    }
+}
+
 pub fn load(common: &CommonArgs) -> Result<Loaded, Failure> {
     let vehicle = hevsize::spec::load(&common.vehicle)?;
     let bytes = std::fs::read(&common.vehicle).unwrap_or_default();

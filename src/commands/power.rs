@@ -12,12 +12,12 @@ use hevsize::sim::{Manager, Options, Start, simulate};
 use hevsize::sizing::pack::PackDesign;
 use hevsize::sizing::power::validation::{Row, ValidationError, validate};
 use hevsize::sizing::power::{
-    BatteryNeed, BrakingPoint, RecoveryMap, braking_distribution, braking_energy_j, braking_points,
-    recoverable_power_w, recovery_map,
+    BatteryNeed, BrakingPoint, Distribution, RecoveryMap, braking_distribution, braking_energy_j,
+    braking_points, recoverable_power_w, recovery_map,
 };
 use hevsize::wltp::charge_sustaining::TuneError;
 
-use super::{Failure, load, out_dir, to_json, to_toml};
+use super::{Failure, Header, Progress, load, out_dir, to_json, to_toml};
 use crate::cli::PowerArgs;
 
 #[derive(Debug, Serialize)]
@@ -36,10 +36,8 @@ struct Summary {
 
 #[derive(Debug, Serialize)]
 struct Input {
-    vehicle_file: String,
-    spec_fingerprint: String,
-    vehicle_name: String,
-    cycle: String,
+    #[serde(flatten)]
+    header: Header,
     target_recovery: f64,
     em_chosen_by: &'static str,
     power_grid_kw: [f64; 3],
@@ -123,15 +121,10 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
     let loaded = load(&args.common)?;
     let (vehicle, cycle) = (&loaded.vehicle, &loaded.cycle);
     let phases = cycle.phases.len();
-    let progress = !args.common.quiet && std::io::IsTerminal::is_terminal(&std::io::stderr());
-    let say = |msg: &str| {
-        if progress {
-            errln!("{msg}");
-        }
-    };
+    let progress = Progress::new(&args.common);
 
     // 1. The ICE-only run and its braking demand at the EM's place.
-    say("power: ICE-only run");
+    progress.say("power: ICE-only run");
     let ice_demand = Demand::new(vehicle, cycle, 0.0);
     let start = Start {
         soc: vehicle.drive.soc_initial,
@@ -162,7 +155,7 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
     }
 
     // 2-3. Recovery map and the choice of EM.
-    say("power: recovery map");
+    progress.say("power: recovery map");
     let powers_w: Vec<f64> = grid(args.power_step_kw, args.power_max_kw, args.power_step_kw)
         .iter()
         .map(|p| p * 1e3)
@@ -189,7 +182,7 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
     };
 
     // 4-6. The design and the validation sweep.
-    say("power: validation sweep");
+    progress.say("power: validation sweep");
     let mut sweep_w: Vec<f64> = args
         .validate_kw
         .iter()
@@ -231,10 +224,7 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
         command: "power",
         hevsize_version: env!("CARGO_PKG_VERSION"),
         input: Input {
-            vehicle_file: args.common.vehicle.display().to_string(),
-            spec_fingerprint: loaded.fingerprint.clone(),
-            vehicle_name: vehicle.name.clone(),
-            cycle: cycle.name.clone(),
+            header: loaded.header(&args.common),
             target_recovery: args.target_recovery,
             em_chosen_by: chosen_by,
             power_grid_kw: [args.power_step_kw, args.power_max_kw, args.power_step_kw],
@@ -265,18 +255,23 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
         validation: validated.iter().map(|v| v.row.clone()).collect(),
     };
 
+    let distribution =
+        braking_distribution(&points, SPEED_BIN_RPM * RPM_TO_RAD_S, POWER_BIN_KW * 1e3);
     let dir = out_dir(&args.common, "power");
     let mut out = OutDir::create(&dir)?;
     out.write("summary.toml", to_toml(&summary).as_bytes())?;
     out.write("braking_points.csv", &braking_points_csv(&points, p0_w, w0))?;
-    out.write("braking_distribution.csv", &distribution_csv(&points))?;
+    out.write("braking_distribution.csv", &distribution_csv(&distribution))?;
     out.write("recovery_map.csv", &recovery_map_csv(&map))?;
     out.write("validation.csv", &rows_csv(&summary.validation))?;
     out.write(
         "cs_trace.csv",
         &trace_csv(cycle, [chosen.run.records.as_slice()]),
     )?;
-    out.write("fig13_braking_distribution.svg", fig13(&points).as_bytes())?;
+    out.write(
+        "fig13_braking_distribution.svg",
+        fig13(&distribution).as_bytes(),
+    )?;
     out.write(
         "fig14_braking_points.svg",
         fig14(&points, p0_w, w0).as_bytes(),
@@ -385,14 +380,8 @@ fn braking_points_csv(points: &[BrakingPoint], p0_w: f64, w0: f64) -> Vec<u8> {
 const SPEED_BIN_RPM: f64 = 100.0;
 const POWER_BIN_KW: f64 = 1.0;
 
-fn distribution_csv(points: &[BrakingPoint]) -> Vec<u8> {
-    let d = braking_distribution(points, SPEED_BIN_RPM * RPM_TO_RAD_S, POWER_BIN_KW * 1e3);
-    let max = d
-        .time_s
-        .iter()
-        .flatten()
-        .fold(0.0f64, |a, &b| a.max(b))
-        .max(f64::MIN_POSITIVE);
+fn distribution_csv(d: &Distribution) -> Vec<u8> {
+    let max = d.max_time_s();
     let mut rows = Vec::new();
     for (i, row) in d.time_s.iter().enumerate() {
         for (j, &t) in row.iter().enumerate() {
@@ -470,14 +459,8 @@ fn rows_csv(rows: &[Row]) -> Vec<u8> {
     )
 }
 
-fn fig13(points: &[BrakingPoint]) -> String {
-    let d = braking_distribution(points, SPEED_BIN_RPM * RPM_TO_RAD_S, POWER_BIN_KW * 1e3);
-    let max = d
-        .time_s
-        .iter()
-        .flatten()
-        .fold(0.0f64, |a, &b| a.max(b))
-        .max(f64::MIN_POSITIVE);
+fn fig13(d: &Distribution) -> String {
+    let max = d.max_time_s();
     let mut cells = Vec::new();
     for (i, row) in d.time_s.iter().enumerate() {
         for (j, &t) in row.iter().enumerate().filter(|(_, t)| **t > 0.0) {

@@ -9,7 +9,7 @@ use hevsize::report::{OutDir, trace::trace_csv};
 use hevsize::sim::{Manager, Options, Run, Start, simulate};
 use hevsize::wltp::charge_sustaining::{CsCheck, TuneError, tune_s};
 
-use super::{Failure, load, out_dir, to_json, to_toml};
+use super::{Failure, Header, load, out_dir, to_json, to_toml};
 use crate::cli::{EmsChoice, SimulateArgs};
 
 #[derive(Debug, Serialize)]
@@ -26,10 +26,8 @@ struct Summary {
 
 #[derive(Debug, Serialize)]
 struct Input {
-    vehicle_file: String,
-    spec_fingerprint: String,
-    vehicle_name: String,
-    cycle: String,
+    #[serde(flatten)]
+    header: Header,
     ems: &'static str,
     s_policy: &'static str,
     battery_mass_kg: f64,
@@ -135,10 +133,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
         command: "simulate",
         hevsize_version: env!("CARGO_PKG_VERSION"),
         input: Input {
-            vehicle_file: args.common.vehicle.display().to_string(),
-            spec_fingerprint: loaded.fingerprint.clone(),
-            vehicle_name: vehicle.name.clone(),
-            cycle: cycle.name.clone(),
+            header: loaded.header(&args.common),
             ems: if ice_only { "ice-only" } else { "ecms" },
             s_policy: match (ice_only, policy) {
                 (true, _) => "none",

@@ -18,6 +18,22 @@ use crate::demand::{StepDemand, StepKind};
 use crate::powertrain::{battery::Battery, engine::Engine, motor::Motor};
 use crate::vehicle::EcmsSettings;
 
+/// The candidate of least cost seen so far (the first of equal costs).
+#[derive(Debug, Default)]
+struct Cheapest(Option<(f64, Split)>);
+
+impl Cheapest {
+    fn offer(&mut self, cost: f64, split: Split) {
+        if self.0.is_none_or(|(c, _)| cost < c) {
+            self.0 = Some((cost, split));
+        }
+    }
+
+    fn split(self) -> Option<Split> {
+        self.0.map(|(_, split)| split)
+    }
+}
+
 /// A step the powertrain cannot deliver: the most shaft torque it could give.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Shortfall {
@@ -92,12 +108,7 @@ impl Ecms<'_> {
         let eta_max = self.settings.ice_max_efficiency;
         let em_max = self.motor.max_torque_nm(w);
         let n = self.settings.torque_grid_points;
-        let mut best: Option<(f64, Split)> = None;
-        let mut consider = |cost: f64, split: Split| {
-            if best.is_none_or(|(c, _)| cost < c) {
-                best = Some((cost, split));
-            }
-        };
+        let mut best = Cheapest::default();
 
         if step.kind == StepKind::Braking {
             // Regeneration with K0 open: from the strongest the EM allows to none.
@@ -107,7 +118,7 @@ impl Ecms<'_> {
                 let p_em = self.motor.electric_power_w(w, t_em);
                 if t_em == 0.0 || self.battery_allows(ocv_v, soc, dt, p_em, true) {
                     let cost = s * equivalent_fuel_rate_g_s(p_em, lhv, eta_max);
-                    consider(
+                    best.offer(
                         cost,
                         Split {
                             em_torque_nm: t_em,
@@ -116,7 +127,7 @@ impl Ecms<'_> {
                     );
                 }
             }
-            return Ok(best.map(|(_, split)| split).unwrap_or(off));
+            return Ok(best.split().unwrap_or(off));
         }
 
         // Traction: inside the SoC window if any candidate allows it; else, as a last resort,
@@ -165,18 +176,13 @@ impl Ecms<'_> {
         let eta_max = self.settings.ice_max_efficiency;
         let em_max = self.motor.max_torque_nm(w);
         let n = self.settings.torque_grid_points;
-        let mut best: Option<(f64, Split)> = None;
-        let mut consider = |cost: f64, split: Split| {
-            if best.is_none_or(|(c, _)| cost < c) {
-                best = Some((cost, split));
-            }
-        };
+        let mut best = Cheapest::default();
         // Traction. Engine off, K0 open: the EM alone, up to the pure-electric speed limit.
         if window && t_req <= em_max && step.speed_m_s <= self.settings.electric_drive_max_speed_m_s
         {
             let p_em = self.motor.electric_power_w(w, t_req);
             if self.battery_allows(ocv_v, soc, dt, p_em, window) {
-                consider(
+                best.offer(
                     s * equivalent_fuel_rate_g_s(p_em, lhv, eta_max),
                     Split {
                         em_torque_nm: t_req,
@@ -210,7 +216,7 @@ impl Ecms<'_> {
                     s,
                     equivalent_fuel_rate_g_s(p_em, lhv, eta_max),
                 );
-                consider(
+                best.offer(
                     cost,
                     Split {
                         engine_on: true,
@@ -227,7 +233,7 @@ impl Ecms<'_> {
                 try_em(t_req - ice_max);
             }
         }
-        best.map(|(_, split)| split)
+        best.split()
     }
 }
 

@@ -133,6 +133,17 @@ pub struct Distribution {
     pub time_s: Vec<Vec<f64>>,
 }
 
+impl Distribution {
+    /// The longest time in one cell (positive, for normalising densities).
+    pub fn max_time_s(&self) -> f64 {
+        self.time_s
+            .iter()
+            .flatten()
+            .fold(0.0f64, |a, &b| a.max(b))
+            .max(f64::MIN_POSITIVE)
+    }
+}
+
 pub fn braking_distribution(
     points: &[BrakingPoint],
     speed_bin_rad_s: f64,
