@@ -166,15 +166,17 @@ pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
     };
     let curve = traction_curve(&with_tentative, (curve_top + 20.0).min(300.0), 1.0);
 
-    // 3-5. The target sizing and the sweep.
-    progress.say("capacity: sizing for the CO2 target");
-    let target = size_for_target(&sized, cycle, tentative_kwh, args.target_co2, args.max_kwh)
-        .map_err(|e| match e {
-            TargetError::Capacity(c) => cd_failure(c.source),
-            other => Failure::Infeasible(other.to_string()),
-        })?;
-    progress.say("capacity: sweep");
-    let rows = sweep(&sized, cycle, &args.sweep).map_err(|e| cd_failure(e.source))?;
+    // 3-5. The target sizing and the sweep, side by side (each deterministic on its own).
+    progress.say("capacity: sizing for the CO2 target and the sweep");
+    let (target, rows) = rayon::join(
+        || size_for_target(&sized, cycle, tentative_kwh, args.target_co2, args.max_kwh),
+        || sweep(&sized, cycle, &args.sweep),
+    );
+    let target = target.map_err(|e| match e {
+        TargetError::Capacity(c) => cd_failure(c.source),
+        other => Failure::Infeasible(other.to_string()),
+    })?;
+    let rows = rows.map_err(|e| cd_failure(e.source))?;
 
     // 6. The pack for the sized capacity.
     let battery = battery_for_capacity(&sized.drive.battery, target.row.capacity_kwh);

@@ -156,7 +156,7 @@ pub fn tune_s(
     let mut closest: Option<(f64, f64, f64)> = None;
     for &k in &crossings {
         let (mut lo, mut hi) = (scan[k].s, scan[k + 1].s);
-        let (mut lo_p, mut hi_p) = (eval(lo)?, eval(hi)?);
+        let (mut lo_p, mut hi_p) = (scan[k].clone(), scan[k + 1].clone());
         while hi - lo > RELATIVE_WIDTH * hi {
             let mid = eval(0.5 * (lo + hi))?;
             if mid.change_wh >= 0.0 {
@@ -218,6 +218,7 @@ pub fn tune_s(
 }
 
 /// One evaluation of the search.
+#[derive(Clone)]
 struct Point {
     s: f64,
     change_wh: f64,
