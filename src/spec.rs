@@ -336,6 +336,12 @@ impl<'a> Ctx<'a> {
         }
     }
 
+    /// A value in (0, max]: a road vehicle's physical range.
+    fn within(&self, field: &str, v: f64, max: f64) -> Result<f64, SpecError> {
+        self.check(v > 0.0 && v <= max, field, v, &format!("> 0 and <= {max}"))?;
+        Ok(v)
+    }
+
     fn positive(&self, field: &str, v: f64) -> Result<f64, SpecError> {
         self.check(v > 0.0, field, v, "> 0")?;
         Ok(v)
@@ -460,16 +466,45 @@ fn build(c: &Ctx, s: SpecFile) -> Result<Vehicle, SpecError> {
     Ok(vehicle)
 }
 
+/// Upper ends of the body's physical ranges: road vehicles, from a quadricycle to a heavy truck.
+const BODY_LIMITS: [(&str, f64); 5] = [
+    ("mass_kg", 100_000.0),
+    ("drag_coefficient", 2.0),
+    ("frontal_area_m2", 20.0),
+    ("wheel_radius_m", 2.0),
+    ("air_density_kg_m3", 2.0),
+];
+
 fn build_body(c: &Ctx, b: &BodySpec) -> Result<Body, SpecError> {
+    let limit = |name: &str| {
+        BODY_LIMITS
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map_or(f64::MAX, |(_, m)| *m)
+    };
+    let within = |name: &str, v: f64| c.within(&format!("body.{name}"), v, limit(name));
+    let rolling = b.rolling_resistance;
+    c.check(
+        (0.0..=0.1).contains(&rolling),
+        "body.rolling_resistance",
+        rolling,
+        ">= 0 and <= 0.1",
+    )?;
+    let inertia = b.rotating_inertia_kg_m2;
+    c.check(
+        (0.0..=1e4).contains(&inertia),
+        "body.rotating_inertia_kg_m2",
+        inertia,
+        ">= 0 and <= 10000",
+    )?;
     Ok(Body {
-        mass_kg: c.positive("body.mass_kg", b.mass_kg)?,
-        drag_coefficient: c.positive("body.drag_coefficient", b.drag_coefficient)?,
-        frontal_area_m2: c.positive("body.frontal_area_m2", b.frontal_area_m2)?,
-        rolling_resistance: c.non_negative("body.rolling_resistance", b.rolling_resistance)?,
-        wheel_radius_m: c.positive("body.wheel_radius_m", b.wheel_radius_m)?,
-        rotating_inertia_kg_m2: c
-            .non_negative("body.rotating_inertia_kg_m2", b.rotating_inertia_kg_m2)?,
-        air_density_kg_m3: c.positive("body.air_density_kg_m3", b.air_density_kg_m3)?,
+        mass_kg: within("mass_kg", b.mass_kg)?,
+        drag_coefficient: within("drag_coefficient", b.drag_coefficient)?,
+        frontal_area_m2: within("frontal_area_m2", b.frontal_area_m2)?,
+        rolling_resistance: rolling,
+        wheel_radius_m: within("wheel_radius_m", b.wheel_radius_m)?,
+        rotating_inertia_kg_m2: inertia,
+        air_density_kg_m3: within("air_density_kg_m3", b.air_density_kg_m3)?,
     })
 }
 
