@@ -959,8 +959,9 @@ fn build_ecms(c: &Ctx, e: &EcmsSpec, battery: &Battery) -> Result<EcmsSettings, 
     })
 }
 
-/// The battery must be able to give the EM its rated power at the bottom of its SoC window:
-/// a rated power beyond V^2 / 4R there is a battery too weak for its machine.
+/// The battery must be able to give the EM its rated power at the bottom of its SoC window (a
+/// rated power beyond V^2 / 4R there is a battery too weak for its machine), and to carry the
+/// auxiliaries and the idling machine within its discharge current limit.
 fn check_battery_can_drive_motor(c: &Ctx, v: &Vehicle) -> Result<(), SpecError> {
     let b = &v.drive.battery;
     let m = &v.drive.motor;
@@ -974,6 +975,23 @@ fn check_battery_can_drive_motor(c: &Ctx, v: &Vehicle) -> Result<(), SpecError> 
                 "the battery cannot power its EM: the EM's rated point needs {:.1} kW but at soc_min the pack gives at most V^2/4R = {:.1} kW; lower the resistance or raise the voltage",
                 p_w / 1e3,
                 p_max_w / 1e3
+            ),
+        ));
+    }
+    // The auxiliaries and the idling machine at its highest speed draw on the battery whatever
+    // the controller decides: the discharge limit must carry them.
+    let idle_w = m.electric_power_w(m.max_speed_rad_s, 0.0) + v.auxiliary.power_w;
+    let idle_a = b.current_a(b.soc_min, idle_w).unwrap_or(f64::INFINITY);
+    if idle_a > b.max_discharge_current_a() {
+        return Err(c.err(
+            "battery.max_discharge_c_rate",
+            format!(
+                "{} C allows {:.2} A, but the auxiliaries and the idling EM draw {:.2} A ({:.0} W) at soc_min: raise the C-rate to at least {:.4}",
+                b.max_discharge_c_rate,
+                b.max_discharge_current_a(),
+                idle_a,
+                idle_w,
+                idle_a / b.capacity_ah()
             ),
         ));
     }

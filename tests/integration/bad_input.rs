@@ -192,6 +192,12 @@ impl SpecCase {
 /// Runs a bad spec through `simulate` and checks exit 2, `bad.toml:LINE:COL`, the field and
 /// the message; then the same through `validate`.
 fn spec_case(case: SpecCase) {
+    spec_case_with_files(case, &[]);
+}
+
+/// As [`spec_case`], with more files (name relative to the spec's directory, text) beside the
+/// spec.
+fn spec_case_with_files(case: SpecCase, files: &[(&str, &str)]) {
     let base = shipped(case.base);
     let text = mutate_text(&base, case.from, case.to);
     let line = match case.at {
@@ -205,6 +211,9 @@ fn spec_case(case: SpecCase) {
         At::Text(t) => line_of(&text, t),
     };
     let dir = workdir();
+    for (name, contents) in files {
+        fs::write(dir.path().join(name), contents).unwrap();
+    }
     let spec = dir.path().join("bad.toml");
     fs::write(&spec, &text).unwrap();
     let spec_arg = spec.to_str().unwrap();
@@ -759,4 +768,477 @@ fn a_failed_run_leaves_the_earlier_report() {
     assert_eq!(fs::read(out.join("summary.toml")).unwrap(), summary);
     assert_eq!(fs::read(out.join("trace.csv")).unwrap(), trace);
     assert_eq!(entries(dir.path()), ["drag_race.csv", "out"]);
+}
+
+// ---- more specs: capacities, body, machine, maps ------------------------------------------
+
+#[test]
+fn zero_cell_capacity() {
+    spec_case(SpecCase::new(
+        "capacity_ah = 5.0",
+        "capacity_ah = 0.0",
+        "battery.cell.capacity_ah",
+        "0 is out of range: must be > 0",
+    ));
+}
+
+#[test]
+fn zero_pack_capacity() {
+    spec_case(
+        SpecCase::new(
+            "pack_capacity_kwh = 25.0",
+            "pack_capacity_kwh = 0.0",
+            "battery.pack_capacity_kwh",
+            "0 is out of range: must be > 0",
+        )
+        .phev(),
+    );
+}
+
+#[test]
+fn negative_frontal_area() {
+    spec_case(SpecCase::new(
+        "frontal_area_m2 = 1.9",
+        "frontal_area_m2 = -1.9",
+        "body.frontal_area_m2",
+        "-1.9 is out of range: must be > 0",
+    ));
+}
+
+#[test]
+fn negative_rolling_resistance() {
+    spec_case(SpecCase::new(
+        "rolling_resistance = 0.013",
+        "rolling_resistance = -0.013",
+        "body.rolling_resistance",
+        "-0.013 is out of range: must be >= 0",
+    ));
+}
+
+#[test]
+fn motor_max_speed_below_base_speed() {
+    spec_case(SpecCase::new(
+        "max_speed_rpm = 6000.0",
+        "max_speed_rpm = 1000.0",
+        "motor.max_speed_rpm",
+        "above the base speed (1500 rpm)",
+    ));
+}
+
+#[test]
+fn full_load_speed_axis_not_increasing() {
+    spec_case(
+        SpecCase::new(
+            "speed_rpm = [1250.0, 1500.2, 1750.4,",
+            "speed_rpm = [1250.0, 1750.4, 1500.2,",
+            "engine.full_load.speed_rpm[2]",
+            "must be strictly increasing",
+        )
+        .at(At::InReplacement("1500.2")),
+    );
+}
+
+#[test]
+fn positive_motoring_torque() {
+    spec_case(
+        SpecCase::new(
+            "torque_nm = [-20.5,",
+            "torque_nm = [20.5,",
+            "engine.motoring.torque_nm[0]",
+            "20.5 is out of range: must be < 0 (a drag torque)",
+        )
+        .at(At::InReplacement("20.5")),
+    );
+}
+
+/// The shipped fuel map line, to be replaced by an inline map.
+const FUEL_MAP_CSV_LINE: &str = "csv = \"data/engine_om611_fuel_gps.csv\"";
+
+/// A small inline fuel map over the shipped map's ranges; `{speeds}`, `{torques}` and `{rows}`
+/// are filled in by the cases.
+fn inline_map(speeds: &str, torques: &str, rows: &[&str]) -> String {
+    let mut map = format!("speed_rpm = {speeds}\ntorque_nm = {torques}\nfuel_g_s = [\n");
+    for row in rows {
+        map.push_str(&format!("  {row},\n"));
+    }
+    map.push(']');
+    map
+}
+
+const MAP_SPEEDS: &str = "[1250.0, 2500.0, 4250.4]";
+const MAP_TORQUES: &str = "[10.0, 150.0, 300.0]";
+const MAP_ROWS: [&str; 3] = [
+    "[0.30, 1.50, 2.80]",
+    "[0.60, 3.00, 5.60]",
+    "[1.20, 5.00, 9.00]",
+];
+
+/// A mutation that leaks a `String` for the `'static` replacement text of a case.
+fn leak(s: String) -> &'static str {
+    Box::leak(s.into_boxed_str())
+}
+
+#[test]
+fn the_small_inline_map_is_valid() {
+    // The baseline of the map cases below: the inline map itself is accepted.
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("inline.toml");
+    fs::write(
+        &spec,
+        mutate(
+            FUEL_MAP_CSV_LINE,
+            &inline_map(MAP_SPEEDS, MAP_TORQUES, &MAP_ROWS),
+        ),
+    )
+    .unwrap();
+    hevsize()
+        .args(["validate", "--vehicle", spec.to_str().unwrap()])
+        .assert()
+        .success();
+}
+
+#[test]
+fn fuel_map_ragged_row() {
+    let to = leak(inline_map(
+        MAP_SPEEDS,
+        MAP_TORQUES,
+        &[MAP_ROWS[0], "[0.60, 3.00]", MAP_ROWS[2]],
+    ));
+    spec_case(
+        SpecCase::new(
+            FUEL_MAP_CSV_LINE,
+            to,
+            "engine.fuel_map.fuel_g_s[1]",
+            "row 1 has 2 values for 3 torques",
+        )
+        .at(At::InReplacement("[0.60, 3.00]")),
+    );
+}
+
+#[test]
+fn fuel_map_row_count_mismatch() {
+    let to = leak(inline_map(MAP_SPEEDS, MAP_TORQUES, &MAP_ROWS[..2]));
+    spec_case(
+        SpecCase::new(
+            FUEL_MAP_CSV_LINE,
+            to,
+            "engine.fuel_map.fuel_g_s",
+            "2 rows for 3 speeds: give one row per speed",
+        )
+        .at(At::InReplacement("fuel_g_s")),
+    );
+}
+
+#[test]
+fn fuel_map_speed_axis_not_increasing() {
+    let to = leak(inline_map(
+        "[1250.0, 2500.0, 2000.0]",
+        MAP_TORQUES,
+        &MAP_ROWS,
+    ));
+    spec_case(
+        SpecCase::new(
+            FUEL_MAP_CSV_LINE,
+            to,
+            "engine.fuel_map.speed_rpm[2]",
+            "must be strictly increasing",
+        )
+        .at(At::InReplacement("2000.0")),
+    );
+}
+
+#[test]
+fn fuel_map_torque_axis_not_increasing() {
+    let to = leak(inline_map(MAP_SPEEDS, "[10.0, 300.0, 150.0]", &MAP_ROWS));
+    spec_case(
+        SpecCase::new(
+            FUEL_MAP_CSV_LINE,
+            to,
+            "engine.fuel_map.torque_nm[2]",
+            "must be strictly increasing",
+        )
+        .at(At::InReplacement("150.0")),
+    );
+}
+
+#[test]
+fn fuel_map_csv_ragged_row() {
+    // The spec names the CSV at its `csv` line; the message names the CSV's own line.
+    let csv =
+        "# a comment\nspeed_rpm,10,150,300\n1250,0.3,1.5,2.8\n2500,0.6,3.0\n4250.4,1.2,5.0,9.0\n";
+    spec_case_with_files(
+        SpecCase::new(
+            FUEL_MAP_CSV_LINE,
+            "csv = \"ragged.csv\"",
+            "engine.fuel_map.csv",
+            "ragged.csv:4: 2 values for 3 torques in the header",
+        )
+        .at(At::InReplacement("\"ragged.csv\"")),
+        &[("ragged.csv", csv)],
+    );
+}
+
+// ---- infeasible specs and targets ---------------------------------------------------------
+
+/// Runs `hevsize <args> --out <dir>/out` over an earlier report (a sentinel file in the out
+/// dir) and checks that the run failed and left that report and the directory as they were.
+fn run_failing_over_report(dir: &Path, args: &[&str]) -> Failed {
+    let out = dir.join("out");
+    fs::create_dir(&out).unwrap();
+    fs::write(out.join("summary.toml"), "earlier = true\n").unwrap();
+    let before = entries(dir);
+    let output = hevsize()
+        .args(args)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+    assert!(
+        !output.status.success(),
+        "expected a failure: {args:?}\nstderr:\n{stderr}"
+    );
+    assert_eq!(
+        entries(dir),
+        before,
+        "a failed run left files beside the out dir"
+    );
+    assert_eq!(
+        entries(&out),
+        ["summary.toml"],
+        "the earlier report changed"
+    );
+    assert_eq!(
+        fs::read_to_string(out.join("summary.toml")).unwrap(),
+        "earlier = true\n"
+    );
+    Failed {
+        code: output.status.code().expect("exited, not killed"),
+        stderr,
+    }
+}
+
+#[test]
+fn gears_that_cannot_follow_the_cycle() {
+    // Two tiny ratios on a direct axle: 0.3 at 50 km/h turns the gearbox input at 114 rpm,
+    // so the converter slips at its lock-up speed and the engine would need 15 times the
+    // wheel torque. The spec is valid; the cycle is infeasible.
+    let text = mutate_text(
+        &mutate_text(
+            &mutate(
+                "gear_ratios = [4.55, 2.96, 2.07, 1.69, 1.27, 1.0, 0.85, 0.65]",
+                "gear_ratios = [0.3, 0.2]",
+            ),
+            "gear_efficiencies = [0.97, 0.97, 0.97, 0.975, 0.975, 0.985, 0.975, 0.975]",
+            "gear_efficiencies = [0.97, 0.97]",
+        ),
+        "final_drive_ratio = 3.62",
+        "final_drive_ratio = 1.0",
+    );
+    let dir = workdir();
+    let spec = dir.path().join("tiny_gears.toml");
+    fs::write(&spec, &text).unwrap();
+    let spec_arg = spec.to_str().unwrap();
+    hevsize()
+        .args(["validate", "--vehicle", spec_arg])
+        .assert()
+        .success();
+    for ems in ["ice-only", "ecms"] {
+        let failed = run_failing_over_report(
+            dir.path(),
+            &["simulate", "--vehicle", spec_arg, "--ems", ems],
+        );
+        assert_eq!(failed.code, EXIT_INFEASIBLE, "{ems}: {}", failed.stderr);
+        assert_says(&failed.stderr, "trace miss at t =");
+        fs::remove_dir_all(dir.path().join("out")).unwrap();
+    }
+}
+
+fn power_failing(extra: &[&str]) -> Failed {
+    let dir = tempfile::tempdir().unwrap();
+    let vehicle = shipped_path("p2_mhev");
+    let mut args = vec!["power", "--vehicle", vehicle.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    run_failing(dir.path(), &args)
+}
+
+#[test]
+fn recovery_target_above_100_percent() {
+    let failed = power_failing(&["--target-recovery", "1.5"]);
+    assert_eq!(failed.code, EXIT_INVALID, "{}", failed.stderr);
+    assert_says(
+        &failed.stderr,
+        "--target-recovery 1.5: must be a share in (0, 1]",
+    );
+}
+
+#[test]
+fn recovery_target_no_em_on_the_grid_reaches() {
+    let failed = power_failing(&["--target-recovery", "0.999", "--power-max-kw", "3"]);
+    assert_eq!(failed.code, EXIT_INFEASIBLE, "{}", failed.stderr);
+    assert_says(
+        &failed.stderr,
+        "no EM on the grid (up to 3 kW) recovers 99.9 % of the braking energy",
+    );
+}
+
+#[test]
+fn recovery_target_unreachable_leaves_the_earlier_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let vehicle = shipped_path("p2_mhev");
+    let failed = run_failing_over_report(
+        dir.path(),
+        &[
+            "power",
+            "--vehicle",
+            vehicle.to_str().unwrap(),
+            "--target-recovery",
+            "0.999",
+            "--power-max-kw",
+            "3",
+        ],
+    );
+    assert_eq!(failed.code, EXIT_INFEASIBLE, "{}", failed.stderr);
+}
+
+// ---- more cycles and files ----------------------------------------------------------------
+
+#[test]
+fn cycle_header_only() {
+    cycle_case(
+        "time_s,speed_kmh\n",
+        None,
+        "a cycle needs at least 2 samples, found 0",
+    );
+}
+
+/// Runs the MHEV over `--cycle <cycle>` and expects exit 2 naming `name` and saying `says`.
+fn cycle_path_case(dir: &Path, cycle: &Path, name: &str, says: &str) {
+    let failed = run_failing(
+        dir,
+        &[
+            "simulate",
+            "--vehicle",
+            shipped_path("p2_mhev").to_str().unwrap(),
+            "--cycle",
+            cycle.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(failed.code, EXIT_INVALID, "{}", failed.stderr);
+    assert!(
+        failed.stderr.contains(name),
+        "{name} not named:\n{}",
+        failed.stderr
+    );
+    assert_says(&failed.stderr, says);
+}
+
+#[test]
+fn cycle_file_that_is_a_directory() {
+    let dir = tempfile::tempdir().unwrap();
+    let cycle = dir.path().join("cycle_dir");
+    fs::create_dir(&cycle).unwrap();
+    cycle_path_case(
+        dir.path(),
+        &cycle,
+        "cycle_dir",
+        "cannot read the cycle file",
+    );
+    // and with a CSV extension, so that it is not taken for a built-in name
+    let cycle = dir.path().join("cycle_dir.csv");
+    fs::create_dir(&cycle).unwrap();
+    cycle_path_case(
+        dir.path(),
+        &cycle,
+        "cycle_dir.csv",
+        "cannot read the cycle file",
+    );
+}
+
+#[test]
+fn cycle_file_missing() {
+    let dir = tempfile::tempdir().unwrap();
+    let cycle = dir.path().join("no_such_cycle.csv");
+    cycle_path_case(
+        dir.path(),
+        &cycle,
+        "no_such_cycle.csv",
+        "cannot read the cycle file",
+    );
+}
+
+#[test]
+fn out_dir_under_a_regular_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let blocker = dir.path().join("blocker");
+    fs::write(&blocker, "a regular file").unwrap();
+    let out = blocker.join("out");
+    let before = entries(dir.path());
+    let output = hevsize()
+        .args(["simulate", "--ems", "ice-only", "--vehicle"])
+        .arg(shipped_path("p2_mhev"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(EXIT_INVALID), "{stderr}");
+    assert!(
+        stderr.contains("blocker"),
+        "the path is not named:\n{stderr}"
+    );
+    assert_says(&stderr, "cannot write the report");
+    assert_eq!(fs::read_to_string(&blocker).unwrap(), "a regular file");
+    assert_eq!(entries(dir.path()), before);
+}
+
+#[test]
+fn co2_target_no_capacity_reaches() {
+    let dir = tempfile::tempdir().unwrap();
+    let vehicle = shipped_path("p2_phev");
+    let failed = run_failing_over_report(
+        dir.path(),
+        &[
+            "capacity",
+            "--vehicle",
+            vehicle.to_str().unwrap(),
+            "--target-co2",
+            "1",
+            "--max-kwh",
+            "10",
+        ],
+    );
+    assert_eq!(failed.code, EXIT_INFEASIBLE, "{}", failed.stderr);
+    assert_says(
+        &failed.stderr,
+        "a weighted CO2 of 1 g/km is out of reach: the largest allowed capacity, 10 kWh",
+    );
+}
+
+#[test]
+fn negative_co2_target() {
+    let dir = tempfile::tempdir().unwrap();
+    let vehicle = shipped_path("p2_phev");
+    let failed = run_failing(
+        dir.path(),
+        &[
+            "capacity",
+            "--vehicle",
+            vehicle.to_str().unwrap(),
+            "--target-co2=-5",
+        ],
+    );
+    assert_eq!(failed.code, EXIT_INVALID, "{}", failed.stderr);
+    assert_says(&failed.stderr, "--target-co2 -5: must be a CO2 in g/km > 0");
+}
+
+#[test]
+fn discharge_limit_below_the_auxiliary_draw() {
+    // 0.001 C of 50 Ah is 0.05 A: not even the auxiliaries can be carried.
+    spec_case(SpecCase::new(
+        "max_discharge_c_rate = 15.0",
+        "max_discharge_c_rate = 0.001",
+        "battery.max_discharge_c_rate",
+        "the auxiliaries and the idling EM draw",
+    ));
 }
