@@ -430,3 +430,54 @@ fn default_out_dir_is_under_the_working_directory() {
         "{stdout}"
     );
 }
+
+#[test]
+fn shipped_components_match_the_paper_tables() {
+    use hevsize::powertrain::RPM_TO_RAD_S;
+    for (stem, eta_max, peak_nm, base_rpm) in [
+        ("p2_phev", 0.91, 350.0, 2500.0),
+        ("p2_mhev", 0.87, 147.0, 1500.0),
+    ] {
+        let v = hevsize::spec::load(&vehicle(stem)).unwrap();
+        let m = &v.drive.motor;
+        // Tables 3 and 6: maximum efficiency, peak torque, base speed.
+        assert_within(
+            m.max_efficiency(),
+            eta_max,
+            0.005,
+            &format!("{stem} EM best efficiency"),
+        );
+        assert_eq!(m.peak_torque_nm, peak_nm);
+        assert_within(
+            m.base_speed_rad_s / RPM_TO_RAD_S,
+            base_rpm,
+            1e-9,
+            &format!("{stem} base speed"),
+        );
+        // Table 2: 350 N m at 2000 rpm and 101 kW.
+        let e = &v.engine;
+        assert_within(
+            e.max_torque_nm(2000.0 * RPM_TO_RAD_S),
+            350.0,
+            1.0,
+            &format!("{stem} engine torque at 2000 rpm"),
+        );
+        let max_kw = e
+            .full_load_nm
+            .x()
+            .iter()
+            .zip(e.full_load_nm.y())
+            .map(|(w, t)| w * t)
+            .fold(0.0, f64::max)
+            / 1e3;
+        assert_within(max_kw, 101.0, 0.05, &format!("{stem} engine power"));
+    }
+    // Table 7: the 48 V pack is 13s10p, 48.1 V, 10 mOhm, 21 kg.
+    let b = hevsize::spec::load(&vehicle("p2_mhev"))
+        .unwrap()
+        .drive
+        .battery;
+    assert_eq!((b.cells_in_series, b.cells_in_parallel), (13, 10.0));
+    assert_within(b.resistance_ohm(true), 0.010, 1e-5, "MHEV pack resistance");
+    assert_eq!(b.mass_kg().round(), 21.0);
+}
