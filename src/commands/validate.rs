@@ -8,23 +8,8 @@ use crate::cli::ValidateArgs;
 pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
     let v = hevsize::spec::load(&args.vehicle)?;
     let (b, m, e) = (&v.drive.battery, &v.drive.motor, &v.engine);
-    let peak_engine =
-        e.full_load_nm
-            .x()
-            .iter()
-            .zip(e.full_load_nm.y())
-            .fold(
-                (0.0, 0.0),
-                |acc, (w, t)| if *t > acc.1 { (*w, *t) } else { acc },
-            );
-    let max_power_kw = e
-        .full_load_nm
-        .x()
-        .iter()
-        .zip(e.full_load_nm.y())
-        .map(|(w, t)| w * t)
-        .fold(0.0, f64::max)
-        / 1e3;
+    let (max_power_w, peak_engine) = e.rated_points();
+    let max_power_kw = max_power_w / 1e3;
     outln!("{}: valid ({})", args.vehicle.display(), v.name);
     outln!(
         "  body       {:.0} kg, cd A {:.3} m2, k_r {}, wheel {} m",

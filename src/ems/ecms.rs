@@ -141,16 +141,20 @@ impl Ecms<'_> {
             })
     }
 
-    /// The most shaft torque engine and EM can give at a speed.
-    fn traction_limit_nm(&self, w: f64) -> f64 {
+    /// The engine's full load at a shaft speed, or zero where it cannot run (below idle, above
+    /// its top speed).
+    fn engine_full_load_nm(&self, w: f64) -> f64 {
         let engine = self.engine;
-        let engine_runs = w >= engine.idle_speed_rad_s && w <= engine.max_speed_rad_s();
-        let ice_max = if engine_runs {
+        if w >= engine.idle_speed_rad_s && w <= engine.max_speed_rad_s() {
             engine.max_torque_nm(w)
         } else {
             0.0
-        };
-        ice_max + self.motor.max_torque_nm(w)
+        }
+    }
+
+    /// The most shaft torque engine and EM can give at a speed.
+    fn traction_limit_nm(&self, w: f64) -> f64 {
+        self.engine_full_load_nm(w) + self.motor.max_torque_nm(w)
     }
 
     /// The traction candidate of least equivalent consumption, if any is allowed.
@@ -193,12 +197,8 @@ impl Ecms<'_> {
         }
         // Engine on, K0 closed: T_ICE = T_req - T_EM within the engine's full load.
         let engine = self.engine;
-        let engine_runs = w >= engine.idle_speed_rad_s && w <= engine.max_speed_rad_s();
-        let ice_max = if engine_runs {
-            engine.max_torque_nm(w)
-        } else {
-            0.0
-        };
+        let ice_max = self.engine_full_load_nm(w);
+        let engine_runs = ice_max > 0.0;
         if engine_runs {
             let row = engine.fuel_map_g_s.row_at(w);
             let mut try_em = |t_em: f64| {

@@ -55,6 +55,18 @@ impl Engine {
         }
     }
 
+    /// The highest full-load power, W, and the speed of the highest full-load torque, rad/s,
+    /// with that torque: `(max power, (speed, peak torque))`, on the curve's nodes.
+    pub fn rated_points(&self) -> (f64, (f64, f64)) {
+        let nodes = || self.full_load_nm.x().iter().zip(self.full_load_nm.y());
+        let max_power_w = nodes().map(|(w, t)| w * t).fold(0.0, f64::max);
+        let peak = nodes().fold(
+            (0.0, 0.0),
+            |acc, (&w, &t)| if t > acc.1 { (w, t) } else { acc },
+        );
+        (max_power_w, peak)
+    }
+
     pub fn motoring_torque_nm(&self, speed_rad_s: f64) -> f64 {
         self.motoring_nm.eval(speed_rad_s)
     }

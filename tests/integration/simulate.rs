@@ -462,14 +462,7 @@ fn shipped_components_match_the_paper_tables() {
             1.0,
             &format!("{stem} engine torque at 2000 rpm"),
         );
-        let max_kw = e
-            .full_load_nm
-            .x()
-            .iter()
-            .zip(e.full_load_nm.y())
-            .map(|(w, t)| w * t)
-            .fold(0.0, f64::max)
-            / 1e3;
+        let max_kw = e.rated_points().0 / 1e3;
         assert_within(max_kw, 101.0, 0.05, &format!("{stem} engine power"));
     }
     // Table 7: the 48 V pack is 13s10p, 48.1 V, 10 mOhm, 21 kg.
