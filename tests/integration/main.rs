@@ -6,3 +6,25 @@ mod power;
 mod properties;
 mod scale;
 mod simulate;
+
+/// Asserts that two report directories hold the same `files` files, byte for byte.
+pub fn assert_same_reports(a: &std::path::Path, b: &std::path::Path, files: usize) {
+    let names = |d: &std::path::Path| {
+        let mut n: Vec<_> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        n.sort();
+        n
+    };
+    let (na, nb) = (names(a), names(b));
+    assert_eq!(na.len(), files, "{na:?}");
+    assert_eq!(na, nb);
+    for n in na {
+        assert_eq!(
+            std::fs::read(a.join(&n)).unwrap(),
+            std::fs::read(b.join(&n)).unwrap(),
+            "{n:?} differs"
+        );
+    }
+}

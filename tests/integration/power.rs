@@ -166,19 +166,7 @@ fn same_bytes_with_one_and_two_threads() {
     let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
     run_power(a.path(), &["--validate-kw", "10,20"], "1");
     run_power(b.path(), &["--validate-kw", "10,20"], "2");
-    let mut names: Vec<_> = std::fs::read_dir(a.path())
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .collect();
-    names.sort();
-    assert_eq!(names.len(), 11);
-    for n in names {
-        assert_eq!(
-            std::fs::read(a.path().join(&n)).unwrap(),
-            std::fs::read(b.path().join(&n)).unwrap(),
-            "{n:?} differs"
-        );
-    }
+    crate::assert_same_reports(a.path(), b.path(), 11);
 }
 
 #[test]
