@@ -159,11 +159,7 @@ pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
     let with_tentative =
         sized.with_battery(battery_for_capacity(&sized.drive.battery, tentative_kwh));
     let performance = ev_performance(&with_tentative);
-    let curve_top = if performance.top_speed_kmh.is_finite() {
-        performance.top_speed_kmh
-    } else {
-        200.0
-    };
+    let curve_top = performance.top_speed_kmh;
     let curve = traction_curve(&with_tentative, (curve_top + 20.0).min(300.0), 1.0);
 
     // 3-5. The target sizing and the sweep, side by side (each deterministic on its own).
@@ -275,9 +271,9 @@ pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
         summary.em_requirement.speed_at_max_power_rpm
     );
     outln!(
-        "  electric: 0-50 {:.1} s, 0-120 {:.1} s, top {:.0} km/h, {:.0} km/h on 6 %, {:.0} % at 30 km/h, {:.0} % at 60 km/h",
-        e.time_0_50_kmh_s,
-        e.time_0_120_kmh_s,
+        "  electric: 0-50 {} s, 0-120 {} s, top {:.0} km/h, {:.0} km/h on 6 %, {:.0} % at 30 km/h, {:.0} % at 60 km/h",
+        seconds(e.time_0_50_kmh_s),
+        seconds(e.time_0_120_kmh_s),
         e.top_speed_kmh,
         e.speed_on_6_percent_kmh,
         e.gradeability_30_kmh_percent,
@@ -329,6 +325,11 @@ pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
     }
     outln!("  wrote {} files in {}", files.len(), dir.display());
     Ok(())
+}
+
+/// A time to one decimal, or "never" for a speed not reached.
+fn seconds(t: Option<f64>) -> String {
+    t.map_or_else(|| "never".to_string(), |t| format!("{t:.1}"))
 }
 
 fn requirement_out(n: &EmRequirement) -> EmRequirementOut {

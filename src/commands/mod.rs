@@ -118,7 +118,7 @@ pub fn out_dir(common: &CommonArgs, command: &str) -> PathBuf {
 
 /// Serialises a summary as TOML.
 pub fn to_toml<T: serde::Serialize>(value: &T) -> String {
-    toml::to_string(value).expect("summaries hold only finite numbers, strings and tables")
+    toml::to_string(value).expect("summaries are tables of numbers, strings and arrays")
 }
 
 /// Serialises a summary as JSON.

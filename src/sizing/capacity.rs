@@ -20,7 +20,7 @@ use crate::powertrain::transmission::Converter;
 use crate::vehicle::Vehicle;
 use crate::wltp::cd_cs::{CdCsError, CdCsTest, run_cd_cs_test};
 use crate::wltp::ovc::{target_capacity_kwh, target_utility_factor};
-use crate::wltp::utility_factor::distance_for_utility_factor_km;
+use crate::wltp::utility_factor::{EU_NORM_DISTANCE_KM, distance_for_utility_factor_km};
 
 /// One point of the ICE-only torque locus.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -197,6 +197,14 @@ pub enum TargetError {
         best_g_km: f64,
     },
     #[error(
+        "a weighted CO2 of {target_g_km} g/km needs no plug-in battery: eq. 4 gives phi_Tar <= 0 for any target at or above M_Res / (1 - phi_Res) = {limit_g_km:.1} g/km (charge sustaining: {co2_cs_g_km:.1} g/km); choose a lower target"
+    )]
+    AboveChargeSustaining {
+        target_g_km: f64,
+        limit_g_km: f64,
+        co2_cs_g_km: f64,
+    },
+    #[error(
         "the capacity for {target_g_km} g/km did not settle within 1 g/km in {iterations} iterations (last {last_kwh:.2} kWh at {last_g_km:.2} g/km)"
     )]
     NoConvergence {
@@ -207,21 +215,34 @@ pub enum TargetError {
     },
 }
 
-/// Eq. 4 then the inverse UF curve then eq. 5: the next capacity for a result.
+/// Eq. 4 then the inverse UF curve then eq. 5: `(phi_Tar, R_CDA,Tar, E_Tar)` for a result,
+/// with E_Tar kept within `[MIN_CAPACITY_KWH, max_kwh]`.
 fn next_capacity(
     capacity_kwh: f64,
     row: &CapacityRow,
     target_g_km: f64,
-) -> Option<(f64, f64, f64)> {
+    max_kwh: f64,
+) -> Result<(f64, f64, f64), TargetError> {
     let phi_tar =
         target_utility_factor(row.utility_factor_r_cda, row.co2_weighted_g_km, target_g_km);
-    let r_tar = distance_for_utility_factor_km(phi_tar)?;
-    Some((
-        phi_tar,
-        r_tar,
-        target_capacity_kwh(r_tar, row.r_cda_km, capacity_kwh),
-    ))
+    if phi_tar <= 0.0 {
+        return Err(TargetError::AboveChargeSustaining {
+            target_g_km,
+            limit_g_km: row.co2_weighted_g_km / (1.0 - row.utility_factor_r_cda),
+            co2_cs_g_km: row.co2_cs_g_km,
+        });
+    }
+    // Beyond the UF curve's end (800 km): the largest capacity, checked by the caller.
+    let Some(r_tar) = distance_for_utility_factor_km(phi_tar) else {
+        return Ok((phi_tar, EU_NORM_DISTANCE_KM, max_kwh));
+    };
+    let e_tar =
+        target_capacity_kwh(r_tar, row.r_cda_km, capacity_kwh).clamp(MIN_CAPACITY_KWH, max_kwh);
+    Ok((phi_tar, r_tar, e_tar))
 }
+
+/// The smallest capacity the target sizing tries, kWh.
+const MIN_CAPACITY_KWH: f64 = 0.5;
 
 const MAX_ITERATIONS: usize = 12;
 
@@ -245,10 +266,7 @@ pub fn size_for_target(
         max_kwh,
         best_g_km,
     };
-    let (phi_tar, r_tar, e_tar) = match next_capacity(tentative_kwh, &first, target_g_km) {
-        Some(n) => n,
-        None => return Err(unreachable(eval(max_kwh)?.0.co2_weighted_g_km)),
-    };
+    let (phi_tar, r_tar, e_tar) = next_capacity(tentative_kwh, &first, target_g_km, max_kwh)?;
     let estimate = Estimate {
         capacity_tentative_kwh: tentative_kwh,
         co2_result_g_km: first.co2_weighted_g_km,
@@ -273,7 +291,7 @@ pub fn size_for_target(
             test: first_test,
         });
     }
-    let mut e = e_tar.min(max_kwh);
+    let mut e = e_tar;
     for _ in 0..MAX_ITERATIONS {
         let (row, test) = eval(e)?;
         iterations.push(iteration(&row));
@@ -288,10 +306,7 @@ pub fn size_for_target(
         if e >= max_kwh && row.co2_weighted_g_km > target_g_km {
             return Err(unreachable(row.co2_weighted_g_km));
         }
-        e = match next_capacity(e, &row, target_g_km) {
-            Some((_, _, next)) => next.min(max_kwh),
-            None => return Err(unreachable(eval(max_kwh)?.0.co2_weighted_g_km)),
-        };
+        e = next_capacity(e, &row, target_g_km, max_kwh)?.2;
     }
     let last = iterations.last().expect("at least one iteration");
     Err(TargetError::NoConvergence {

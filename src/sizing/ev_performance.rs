@@ -10,8 +10,11 @@ use crate::vehicle::Vehicle;
 /// The performance indices of paper 5.1.1.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct EvPerformance {
-    pub time_0_50_kmh_s: f64,
-    pub time_0_120_kmh_s: f64,
+    /// Absent when the vehicle cannot reach the speed electrically.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time_0_50_kmh_s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time_0_120_kmh_s: Option<f64>,
     pub top_speed_kmh: f64,
     pub speed_on_6_percent_kmh: f64,
     pub gradeability_30_kmh_percent: f64,
@@ -84,19 +87,19 @@ fn road_force_n(v: &Vehicle, speed_m_s: f64, grade: f64) -> f64 {
         .tractive_force_n(battery_kg, speed_m_s.max(1e-3), 0.0, grade.atan())
 }
 
-/// Time from standstill to `target_m_s`, or infinity when the vehicle cannot reach it.
-fn acceleration_time_s(v: &Vehicle, target_m_s: f64) -> f64 {
+/// Time from standstill to `target_m_s`; `None` when the vehicle cannot reach it.
+fn acceleration_time_s(v: &Vehicle, target_m_s: f64) -> Option<f64> {
     let mass = v.body.inertial_mass_kg(v.drive.battery.mass_kg());
     let (mut speed, mut t) = (0.0, 0.0);
     while speed < target_m_s {
         let a = (max_tractive_force(v, speed).3 - road_force_n(v, speed, 0.0)) / mass;
         if a <= 1e-6 || t > 600.0 {
-            return f64::INFINITY;
+            return None;
         }
         speed += a * STEP_S;
         t += STEP_S;
     }
-    t
+    Some(t)
 }
 
 /// The highest speed (m/s) sustained on a grade, by a 0.1 km/h scan.

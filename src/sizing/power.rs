@@ -1,8 +1,10 @@
 //! Power-based sizing for mild hybrids (paper section 2, Figure 3, and 5.2).
 //!
-//! 1. The braking demand of the ICE-only run at the EM's place in the P2 driveline: gearbox
-//!    input torque and speed of every braking step (after the gearbox and final-drive losses in
-//!    the braking direction, before the friction brakes).
+//! 1. The braking demand of the ICE-only run at the EM's place in the P2 driveline: the torque
+//!    and speed between K0 and the locked torque converter (after the gearbox and final-drive
+//!    losses in the braking direction, before the friction brakes) of every braking step in
+//!    which the converter is locked; an open converter passes no torque back, so the energy of
+//!    those slow steps is out of any EM's reach and left out.
 //! 2. The share of that braking energy an EM characteristic (P_0, omega_0) recovers (eq. 13),
 //!    on a grid; the EM is the lowest P_0 that reaches the target share and, among those, the
 //!    highest omega_0 (less torque, less mass).
@@ -12,6 +14,7 @@
 use serde::Serialize;
 
 use crate::demand::{Demand, StepKind};
+use crate::powertrain::transmission::Converter;
 
 /// One braking step at the EM's place.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -25,12 +28,13 @@ pub struct BrakingPoint {
     pub power_w: f64,
 }
 
-/// The braking steps of a demand, at the gearbox input.
+/// The braking steps of a demand with the converter locked, at the EM's shaft (the gearbox
+/// input, which the locked converter joins to the EM).
 pub fn braking_points(demand: &Demand) -> Vec<BrakingPoint> {
     demand
         .steps
         .iter()
-        .filter(|s| s.kind == StepKind::Braking)
+        .filter(|s| s.kind == StepKind::Braking && s.converter == Converter::Locked)
         .map(|s| BrakingPoint {
             time_s: s.time_s,
             duration_s: s.duration_s,

@@ -209,18 +209,26 @@ fn evaluate(
         .map(|r| km(r.totals.distance_m))
         .collect();
     let transition = &cd[n - 1];
+    // With no full charge-depleting cycle before the transition (n = 1) the average of eq. 3 is
+    // over no cycle: it is taken as zero, the all-electric ideal.
     let co2_avg_before = if n > 1 {
         cd[..n - 1].iter().map(|r| co2(&r.totals)).sum::<f64>() / (n - 1) as f64
     } else {
         0.0
     };
-    let r_cda = charge_depleting_range_km(
-        &d_before,
-        co2_cs,
-        co2(&transition.totals),
-        co2_avg_before,
-        km(transition.totals.distance_m),
-    );
+    // Eq. 3's fraction of the transition cycle needs M_CS above the CD average; where the CD
+    // cycles burnt as much as the CS cycle, no part of the transition cycle is electric.
+    let r_cda = if co2_cs > co2_avg_before {
+        charge_depleting_range_km(
+            &d_before,
+            co2_cs,
+            co2(&transition.totals),
+            co2_avg_before,
+            km(transition.totals.distance_m),
+        )
+    } else {
+        d_before.iter().sum()
+    };
     let cd_totals = crate::sim::Totals::sum(cd.iter().map(|r| &r.totals));
     let r_cdc = km(cd_totals.distance_m);
     let battery = &vehicle.drive.battery;

@@ -189,5 +189,23 @@ fn unreachable_and_bad_targets() {
         .arg(&out)
         .assert()
         .code(2);
+    // A target above what the hybrid reaches on fuel alone needs no battery: eq. 4 gives phi <= 0.
+    let above = Command::cargo_bin("hevsize")
+        .unwrap()
+        .args([
+            "capacity",
+            "--target-co2",
+            "250",
+            "--sweep",
+            "10",
+            "--vehicle",
+        ])
+        .arg(vehicle())
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .code(3);
+    let err = String::from_utf8_lossy(&above.get_output().stderr).to_string();
+    assert!(err.contains("needs no plug-in battery"), "{err}");
     assert!(!out.exists());
 }
