@@ -5,8 +5,8 @@
 //! Energy balance, per step and so over any run:
 //! `fuel energy + battery (open-circuit) energy = wheel energy + losses`, the losses being the
 //! engine's, the EM's and inverter's, the battery's resistive, the torque converter's slip, the
-//! gearbox and final drive's, the friction brakes', the auxiliaries' consumption and the
-//! alternator's.
+//! gearbox and final drive's, the friction brakes', the auxiliaries' consumption and their
+//! supply's (the alternator in the conventional vehicle, the DC/DC converter in the hybrid).
 
 use crate::demand::{Demand, StepDemand, StepKind};
 use crate::ems::ecms::Ecms;
@@ -65,7 +65,8 @@ pub struct Losses {
     pub driveline_j: f64,
     pub brakes_j: f64,
     pub auxiliary_j: f64,
-    pub alternator_j: f64,
+    /// The auxiliaries' supply: the alternator (conventional) or the DC/DC converter (hybrid).
+    pub supply_j: f64,
 }
 
 impl Losses {
@@ -77,7 +78,7 @@ impl Losses {
             + self.driveline_j
             + self.brakes_j
             + self.auxiliary_j
-            + self.alternator_j
+            + self.supply_j
     }
 
     fn add(&mut self, o: &Losses) {
@@ -88,7 +89,7 @@ impl Losses {
         self.driveline_j += o.driveline_j;
         self.brakes_j += o.brakes_j;
         self.auxiliary_j += o.auxiliary_j;
-        self.alternator_j += o.alternator_j;
+        self.supply_j += o.supply_j;
     }
 }
 
@@ -216,7 +217,7 @@ pub fn simulate(
         motor: &drive.motor,
         battery: &drive.battery,
         settings: &drive.ecms,
-        auxiliary_power_w: vehicle.auxiliary.power_w,
+        auxiliary_power_w: vehicle.auxiliary.battery_power_w(),
     };
     for step in &demand.steps {
         let (outcome, s) = match manager {
@@ -410,7 +411,7 @@ fn ice_only_step(
     t.fuel_g = fuel_g;
     t.fuel_energy_j = engine.fuel.energy_j(fuel_g);
     t.losses.engine_j = t.fuel_energy_j - engine_nm * w * dt;
-    t.losses.alternator_j = (aux_torque_nm * w - aux.power_w) * dt;
+    t.losses.supply_j = (aux_torque_nm * w - aux.power_w) * dt;
     t.losses.auxiliary_j = aux.power_w * dt;
     // At standstill and with the converter open the shaft demand is zero: the engine's whole
     // output goes to the alternator.
@@ -448,7 +449,7 @@ fn hybrid_step(
     } else {
         0.0
     };
-    let battery_power_w = em_power_w + vehicle.auxiliary.power_w;
+    let battery_power_w = em_power_w + vehicle.auxiliary.battery_power_w();
     let current_a = battery
         .current_a(soc, battery_power_w)
         .map_err(|_| miss(step, 0.0, "the battery cannot supply the auxiliaries"))?;
@@ -485,6 +486,7 @@ fn hybrid_step(
     t.losses.motor_j = (em_power_w * dt) - em_mech_j;
     t.losses.battery_j = battery.resistance_ohm(current_a > 0.0) * current_a * current_a * dt;
     t.losses.auxiliary_j = vehicle.auxiliary.power_w * dt;
+    t.losses.supply_j = (vehicle.auxiliary.battery_power_w() - vehicle.auxiliary.power_w) * dt;
     let shaft_nm = split.engine_torque_nm + split.em_torque_nm;
     out.record.brake_torque_nm = driveline(vehicle, step, shaft_nm, t);
     out.record.mode = match (step.kind, split.engine_on) {

@@ -208,6 +208,7 @@ struct CellSpec {
 struct AuxiliarySpec {
     power_w: f64,
     alternator_efficiency: f64,
+    dc_dc_efficiency: f64,
 }
 
 #[derive(Debug, Deserialize)]
@@ -439,6 +440,7 @@ fn build(c: &Ctx, s: SpecFile) -> Result<Vehicle, SpecError> {
             "auxiliary.alternator_efficiency",
             s.auxiliary.alternator_efficiency,
         )?,
+        dc_dc_efficiency: c.fraction("auxiliary.dc_dc_efficiency", s.auxiliary.dc_dc_efficiency)?,
     };
     let ecms = build_ecms(c, &s.ecms, &battery)?;
     let b = &s.battery;
@@ -965,7 +967,8 @@ fn build_ecms(c: &Ctx, e: &EcmsSpec, battery: &Battery) -> Result<EcmsSettings, 
 fn check_battery_can_drive_motor(c: &Ctx, v: &Vehicle) -> Result<(), SpecError> {
     let b = &v.drive.battery;
     let m = &v.drive.motor;
-    let p_w = m.electric_power_w(m.base_speed_rad_s, m.peak_torque_nm) + v.auxiliary.power_w;
+    let p_w =
+        m.electric_power_w(m.base_speed_rad_s, m.peak_torque_nm) + v.auxiliary.battery_power_w();
     let ocv = b.open_circuit_voltage_v(b.soc_min);
     let p_max_w = ocv * ocv / (4.0 * b.resistance_ohm(true));
     if p_w > p_max_w {
@@ -980,7 +983,7 @@ fn check_battery_can_drive_motor(c: &Ctx, v: &Vehicle) -> Result<(), SpecError> 
     }
     // The auxiliaries and the idling machine at its highest speed draw on the battery whatever
     // the controller decides: the discharge limit must carry them.
-    let idle_w = m.electric_power_w(m.max_speed_rad_s, 0.0) + v.auxiliary.power_w;
+    let idle_w = m.electric_power_w(m.max_speed_rad_s, 0.0) + v.auxiliary.battery_power_w();
     let idle_a = b.current_a(b.soc_min, idle_w).unwrap_or(f64::INFINITY);
     if idle_a > b.max_discharge_current_a() {
         return Err(c.err(

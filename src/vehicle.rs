@@ -12,6 +12,15 @@ pub struct Auxiliary {
     pub power_w: f64,
     /// The ICE-only vehicle's alternator: mechanical to electrical efficiency.
     pub alternator_efficiency: f64,
+    /// The hybrid's DC/DC converter from the traction battery to the on-board net.
+    pub dc_dc_efficiency: f64,
+}
+
+impl Auxiliary {
+    /// What the auxiliaries take from the hybrid's traction battery, through the DC/DC converter.
+    pub fn battery_power_w(&self) -> f64 {
+        self.power_w / self.dc_dc_efficiency
+    }
 }
 
 /// ECMS settings (paper eq. 8-10).

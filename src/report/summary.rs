@@ -18,7 +18,8 @@ pub struct LossesKwh {
     pub driveline: f64,
     pub friction_brakes: f64,
     pub auxiliaries: f64,
-    pub alternator: f64,
+    /// Alternator (conventional vehicle) or DC/DC converter (hybrid).
+    pub auxiliary_supply: f64,
 }
 
 impl From<&Losses> for LossesKwh {
@@ -31,7 +32,7 @@ impl From<&Losses> for LossesKwh {
             driveline: l.driveline_j / J_PER_KWH,
             friction_brakes: l.brakes_j / J_PER_KWH,
             auxiliaries: l.auxiliary_j / J_PER_KWH,
-            alternator: l.alternator_j / J_PER_KWH,
+            auxiliary_supply: l.supply_j / J_PER_KWH,
         }
     }
 }
