@@ -32,6 +32,15 @@ struct Summary {
     pack: PackDesign,
     chosen: Row,
     validation: Vec<Row>,
+    /// Sweep points that could not be validated, with the reason.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    validation_failures: Vec<SweepFailure>,
+}
+
+#[derive(Debug, Serialize)]
+struct SweepFailure {
+    max_power_kw: f64,
+    reason: String,
 }
 
 #[derive(Debug, Serialize)]
@@ -205,20 +214,36 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
             )
         })
         .collect();
+    // The chosen EM must validate; another sweep point that cannot is reported, not fatal.
     let mut validated = Vec::with_capacity(results.len());
-    for r in results {
-        validated.push(r.map_err(|e| match e {
-            ValidationError::Tune {
-                source: TuneError::Miss(m),
-                ..
-            } => Failure::Miss(m),
-            other => Failure::Infeasible(other.to_string()),
-        })?);
+    let mut failures = Vec::new();
+    let mut chosen = None;
+    for (&p, r) in sweep_w.iter().zip(results) {
+        match r {
+            Ok(v) => {
+                if p == p0_w {
+                    chosen = Some(validated.len());
+                }
+                validated.push(v);
+            }
+            Err(e) if p == p0_w => {
+                return Err(match e {
+                    ValidationError::Tune {
+                        source: TuneError::Miss(m),
+                        ..
+                    } => Failure::Miss(m),
+                    other => {
+                        Failure::Infeasible(format!("the chosen EM does not validate: {other}"))
+                    }
+                });
+            }
+            Err(e) => failures.push(SweepFailure {
+                max_power_kw: p / 1e3,
+                reason: e.to_string(),
+            }),
+        }
     }
-    let chosen = validated
-        .iter()
-        .find(|v| v.row.max_power_kw == p0_w / 1e3)
-        .expect("the chosen power is in the sweep");
+    let chosen = &validated[chosen.expect("the chosen power is in the sweep")];
     let motor = &chosen.design.vehicle.drive.motor;
     let summary = Summary {
         command: "power",
@@ -253,6 +278,7 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
         pack: chosen.design.pack,
         chosen: chosen.row.clone(),
         validation: validated.iter().map(|v| v.row.clone()).collect(),
+        validation_failures: failures,
     };
 
     let distribution =
@@ -341,6 +367,13 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
             100.0 * r.fuel_saving,
             100.0 * r.recovered_share_simulated,
             100.0 * r.recovered_share_eq13
+        );
+    }
+    for f in &summary.validation_failures {
+        outln!(
+            "    {:>5.1} kW: not validated: {}",
+            f.max_power_kw,
+            f.reason
         );
     }
     outln!("  wrote {} files in {}", files.len(), dir.display());

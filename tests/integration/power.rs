@@ -200,3 +200,20 @@ fn bad_and_unreachable_targets() {
     assert!(String::from_utf8_lossy(&unreachable.get_output().stderr).contains("the best reaches"));
     assert!(!out.exists(), "a failed run wrote a report");
 }
+
+#[test]
+fn a_sweep_point_that_cannot_validate_is_reported_not_fatal() {
+    // 200 kW from a 48 V, 10 mOhm pack is beyond eq. 15's U^2 / 4R: that point fails, the run not.
+    let dir = tempfile::tempdir().unwrap();
+    let s = run_power(dir.path(), &["--validate-kw", "200,20"], "2");
+    let failures = s["validation_failures"].as_array().unwrap();
+    assert_eq!(failures.len(), 1);
+    assert_eq!(failures[0]["max_power_kw"].as_float(), Some(200.0));
+    assert!(
+        failures[0]["reason"]
+            .as_str()
+            .unwrap()
+            .contains("U^2 < 4 R P / eta")
+    );
+    assert_eq!(s["validation"].as_array().unwrap().len(), 2);
+}
