@@ -309,8 +309,13 @@ fn unknown_field() {
 #[test]
 fn missing_field() {
     spec_case(
-        SpecCase::new("soc_max = 0.80\n", "", "soc_max", "missing field `soc_max`")
-            .at(At::Text("[battery]")),
+        SpecCase::new(
+            "soc_max = 0.80                   # assumed, as soc_min\n",
+            "",
+            "soc_max",
+            "missing field `soc_max`",
+        )
+        .at(At::Text("[battery]")),
     );
 }
 
