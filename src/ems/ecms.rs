@@ -23,8 +23,13 @@ use crate::vehicle::EcmsSettings;
 struct Cheapest(Option<(f64, Split)>);
 
 impl Cheapest {
+    /// Whether a candidate of this cost would be taken (to skip checking ones that would not).
+    fn would_take(&self, cost: f64) -> bool {
+        self.0.is_none_or(|(c, _)| cost < c)
+    }
+
     fn offer(&mut self, cost: f64, split: Split) {
-        if self.0.is_none_or(|(c, _)| cost < c) {
+        if self.would_take(cost) {
             self.0 = Some((cost, split));
         }
     }
@@ -116,8 +121,10 @@ impl Ecms<'_> {
             for k in 0..n {
                 let t_em = t_lo * (1.0 - k as f64 / (n - 1) as f64);
                 let p_em = self.motor.electric_power_w(w, t_em);
-                if t_em == 0.0 || self.battery_allows(ocv_v, soc, dt, p_em, true) {
-                    let cost = s * equivalent_fuel_rate_g_s(p_em, lhv, eta_max);
+                let cost = s * equivalent_fuel_rate_g_s(p_em, lhv, eta_max);
+                if best.would_take(cost)
+                    && (t_em == 0.0 || self.battery_allows(ocv_v, soc, dt, p_em, true))
+                {
                     best.offer(
                         cost,
                         Split {
@@ -207,15 +214,16 @@ impl Ecms<'_> {
                     return;
                 }
                 let p_em = self.motor.electric_power_w(w, t_em);
-                if !self.battery_allows(ocv_v, soc, dt, p_em, window) {
-                    return;
-                }
                 let fuel = engine.fuel_rate_on_row_g_s(row, w, t_ice);
                 let cost = equivalent_consumption_g_s(
                     fuel,
                     s,
                     equivalent_fuel_rate_g_s(p_em, lhv, eta_max),
                 );
+                // The battery check (eq. 7, a square root) only for a candidate that would win.
+                if !best.would_take(cost) || !self.battery_allows(ocv_v, soc, dt, p_em, window) {
+                    return;
+                }
                 best.offer(
                     cost,
                     Split {
