@@ -18,7 +18,7 @@ use hevsize::sizing::ev_performance::{
 use hevsize::sizing::pack::{PackDesign, design_pack};
 use hevsize::wltp::cd_cs::{CdCsError, CdCsTest, OvcResults, PhaseResult};
 
-use super::{Failure, Header, Progress, load, out_dir, to_json, to_toml};
+use super::{Failure, Header, Progress, finish, load, out_dir, to_toml};
 use crate::cli::CapacityArgs;
 
 #[derive(Debug, Serialize)]
@@ -249,12 +249,9 @@ pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
     )?;
     out.write("fig11_soc_speed.svg", fig11(&target.test, cycle).as_bytes())?;
     out.write("fig12_capacity_sweep.svg", fig12(&summary.sweep).as_bytes())?;
-    let files = out.commit()?;
-
-    if args.common.json {
-        outln!("{}", to_json(&summary));
+    let Some(files) = finish(out, &args.common, &summary)? else {
         return Ok(());
-    }
+    };
     let (em, w, p, e) = (
         &summary.em,
         &summary.wltp,

@@ -8,7 +8,7 @@ pub mod validate;
 use std::path::{Path, PathBuf};
 
 use hevsize::cycle::{Cycle, CycleError};
-use hevsize::report::ReportError;
+use hevsize::report::{OutDir, ReportError};
 use hevsize::sim::TraceMiss;
 use hevsize::spec::SpecError;
 use hevsize::vehicle::Vehicle;
@@ -114,6 +114,21 @@ pub fn out_dir(common: &CommonArgs, command: &str) -> PathBuf {
             .unwrap_or_else(|| "vehicle".into());
         Path::new("hevsize-out").join(stem).join(command)
     })
+}
+
+/// Moves a finished report into place; with `--json`, prints the summary as JSON and returns
+/// `None` (nothing more to print), else the files written for the text summary.
+pub fn finish<T: serde::Serialize>(
+    out: OutDir,
+    common: &CommonArgs,
+    summary: &T,
+) -> Result<Option<Vec<PathBuf>>, Failure> {
+    let files = out.commit()?;
+    if common.json {
+        outln!("{}", to_json(summary));
+        return Ok(None);
+    }
+    Ok(Some(files))
 }
 
 /// Serialises a summary as TOML.

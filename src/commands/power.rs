@@ -17,7 +17,7 @@ use hevsize::sizing::power::{
 };
 use hevsize::wltp::charge_sustaining::TuneError;
 
-use super::{Failure, Header, Progress, load, out_dir, to_json, to_toml};
+use super::{Failure, Header, Progress, finish, load, out_dir, to_toml};
 use crate::cli::PowerArgs;
 
 #[derive(Debug, Serialize)]
@@ -314,12 +314,9 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
         .map(|r| (r.time_s, 100.0 * r.soc))
         .collect();
     out.write("fig19_soc.svg", fig19(&soc).as_bytes())?;
-    let files = out.commit()?;
-
-    if args.common.json {
-        outln!("{}", to_json(&summary));
+    let Some(files) = finish(out, &args.common, &summary)? else {
         return Ok(());
-    }
+    };
     let (em, b, p, c) = (
         &summary.em,
         &summary.battery,

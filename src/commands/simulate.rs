@@ -9,7 +9,7 @@ use hevsize::report::{OutDir, trace::trace_csv};
 use hevsize::sim::{Manager, Options, Run, Start, simulate};
 use hevsize::wltp::charge_sustaining::{CsCheck, TuneError, tune_s};
 
-use super::{Failure, Header, load, out_dir, to_json, to_toml};
+use super::{Failure, Header, finish, load, out_dir, to_toml};
 use crate::cli::{EmsChoice, SimulateArgs};
 
 #[derive(Debug, Serialize)]
@@ -157,11 +157,9 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
     let mut out = OutDir::create(&dir)?;
     out.write("summary.toml", to_toml(&summary).as_bytes())?;
     out.write("trace.csv", &trace_csv(cycle, [run.records.as_slice()]))?;
-    let files = out.commit()?;
-    if args.common.json {
-        outln!("{}", to_json(&summary));
+    let Some(files) = finish(out, &args.common, &summary)? else {
         return Ok(());
-    }
+    };
     let c = &summary.cycle;
     outln!(
         "hevsize simulate: {} on {} ({})",

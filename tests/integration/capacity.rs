@@ -6,25 +6,11 @@ use std::sync::OnceLock;
 use assert_cmd::Command;
 
 fn vehicle() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("vehicles/p2_phev.toml")
+    crate::shipped_vehicle("p2_phev")
 }
 
 fn run_capacity(out: &Path, extra: &[&str], threads: &str) -> toml::Table {
-    Command::cargo_bin("hevsize")
-        .unwrap()
-        .env("RAYON_NUM_THREADS", threads)
-        .arg("capacity")
-        .arg("--vehicle")
-        .arg(vehicle())
-        .arg("--out")
-        .arg(out)
-        .args(extra)
-        .assert()
-        .success();
-    std::fs::read_to_string(out.join("summary.toml"))
-        .unwrap()
-        .parse()
-        .unwrap()
+    crate::run_report("capacity", "p2_phev", out, extra, threads)
 }
 
 /// The shipped run, once for all tests here.
@@ -159,53 +145,31 @@ fn same_bytes_with_one_and_two_threads() {
 fn unreachable_and_bad_targets() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    let unreachable = Command::cargo_bin("hevsize")
-        .unwrap()
-        .args([
-            "capacity",
-            "--target-co2",
-            "2",
-            "--max-kwh",
-            "30",
-            "--sweep",
-            "10",
-            "--vehicle",
-        ])
-        .arg(vehicle())
-        .arg("--out")
-        .arg(&out)
-        .assert()
-        .code(3);
-    let err = String::from_utf8_lossy(&unreachable.get_output().stderr).to_string();
+    // `hevsize capacity <flags>` must exit with `code`; returns its stderr.
+    let fails = |flags: &[&str], code: i32| {
+        let run = Command::cargo_bin("hevsize")
+            .unwrap()
+            .arg("capacity")
+            .args(flags)
+            .arg("--vehicle")
+            .arg(vehicle())
+            .arg("--out")
+            .arg(&out)
+            .assert()
+            .code(code);
+        String::from_utf8_lossy(&run.get_output().stderr).to_string()
+    };
+    let err = fails(
+        &["--target-co2", "2", "--max-kwh", "30", "--sweep", "10"],
+        3,
+    );
     assert!(
         err.contains("out of reach") && err.contains("30 kWh"),
         "{err}"
     );
-    Command::cargo_bin("hevsize")
-        .unwrap()
-        .args(["capacity", "--target-co2", "-5", "--vehicle"])
-        .arg(vehicle())
-        .arg("--out")
-        .arg(&out)
-        .assert()
-        .code(2);
+    fails(&["--target-co2", "-5"], 2);
     // A target above what the hybrid reaches on fuel alone needs no battery: eq. 4 gives phi <= 0.
-    let above = Command::cargo_bin("hevsize")
-        .unwrap()
-        .args([
-            "capacity",
-            "--target-co2",
-            "250",
-            "--sweep",
-            "10",
-            "--vehicle",
-        ])
-        .arg(vehicle())
-        .arg("--out")
-        .arg(&out)
-        .assert()
-        .code(3);
-    let err = String::from_utf8_lossy(&above.get_output().stderr).to_string();
+    let err = fails(&["--target-co2", "250", "--sweep", "10"], 3);
     assert!(err.contains("needs no plug-in battery"), "{err}");
     assert!(!out.exists());
 }

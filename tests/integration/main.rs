@@ -28,3 +28,34 @@ pub fn assert_same_reports(a: &std::path::Path, b: &std::path::Path, files: usiz
         );
     }
 }
+
+/// A shipped vehicle file by stem.
+pub fn shipped_vehicle(stem: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("vehicles/{stem}.toml"))
+}
+
+/// Runs `hevsize <command> --vehicle vehicles/<stem>.toml --out <out> <extra>` with a thread
+/// count; it must succeed. Returns the parsed `summary.toml`.
+pub fn run_report(
+    command: &str,
+    stem: &str,
+    out: &std::path::Path,
+    extra: &[&str],
+    threads: &str,
+) -> toml::Table {
+    assert_cmd::Command::cargo_bin("hevsize")
+        .unwrap()
+        .env("RAYON_NUM_THREADS", threads)
+        .arg(command)
+        .arg("--vehicle")
+        .arg(shipped_vehicle(stem))
+        .arg("--out")
+        .arg(out)
+        .args(extra)
+        .assert()
+        .success();
+    std::fs::read_to_string(out.join("summary.toml"))
+        .unwrap()
+        .parse()
+        .unwrap()
+}

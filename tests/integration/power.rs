@@ -5,25 +5,11 @@ use std::path::{Path, PathBuf};
 use assert_cmd::Command;
 
 fn vehicle() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("vehicles/p2_mhev.toml")
+    crate::shipped_vehicle("p2_mhev")
 }
 
 fn run_power(out: &Path, extra: &[&str], threads: &str) -> toml::Table {
-    Command::cargo_bin("hevsize")
-        .unwrap()
-        .env("RAYON_NUM_THREADS", threads)
-        .arg("power")
-        .arg("--vehicle")
-        .arg(vehicle())
-        .arg("--out")
-        .arg(out)
-        .args(extra)
-        .assert()
-        .success();
-    std::fs::read_to_string(out.join("summary.toml"))
-        .unwrap()
-        .parse()
-        .unwrap()
+    crate::run_report("power", "p2_mhev", out, extra, threads)
 }
 
 fn num(t: &toml::Table, path: &str) -> f64 {
