@@ -82,7 +82,7 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub tune_cs: bool,
     /// Starting SoC, in the battery's SoC window [default: the spec's soc_initial].
-    #[arg(long, value_name = "X")]
+    #[arg(long, value_name = "X", allow_negative_numbers = true)]
     pub soc_init: Option<f64>,
     /// Count the steps the powertrain cannot meet instead of stopping at the first (exit 3).
     #[arg(long)]
@@ -101,37 +101,78 @@ pub struct PowerArgs {
     #[command(flatten)]
     pub common: CommonArgs,
     /// Share of the cycle's braking energy the EM must recover, in (0, 1].
-    #[arg(long, value_name = "SHARE", default_value_t = 0.9)]
+    #[arg(
+        long,
+        value_name = "SHARE",
+        default_value_t = 0.9,
+        allow_negative_numbers = true
+    )]
     pub target_recovery: f64,
     /// Skip the choice: size the battery and validate for an EM of this maximum power (with
     /// --em-base-speed-rpm).
-    #[arg(long, value_name = "KW", requires = "em_base_speed_rpm")]
+    #[arg(
+        long,
+        value_name = "KW",
+        requires = "em_base_speed_rpm",
+        allow_negative_numbers = true
+    )]
     pub em_power_kw: Option<f64>,
     /// Skip the choice: the EM's base speed (with --em-power-kw).
-    #[arg(long, value_name = "RPM", requires = "em_power_kw")]
+    #[arg(
+        long,
+        value_name = "RPM",
+        requires = "em_power_kw",
+        allow_negative_numbers = true
+    )]
     pub em_base_speed_rpm: Option<f64>,
     /// EM efficiency for the battery currents of eq. 15-16 [default: the EM map's motoring
     /// efficiency at its rated point].
-    #[arg(long, value_name = "ETA")]
+    #[arg(long, value_name = "ETA", allow_negative_numbers = true)]
     pub em_efficiency: Option<f64>,
     /// Maximum-power grid of the recovery map: from this step to --power-max-kw, in steps of it.
-    #[arg(long, value_name = "KW", default_value_t = 1.0)]
+    #[arg(
+        long,
+        value_name = "KW",
+        default_value_t = 1.0,
+        allow_negative_numbers = true
+    )]
     pub power_step_kw: f64,
-    #[arg(long, value_name = "KW", default_value_t = 60.0)]
+    #[arg(
+        long,
+        value_name = "KW",
+        default_value_t = 60.0,
+        allow_negative_numbers = true
+    )]
     pub power_max_kw: f64,
     /// Base-speed grid of the recovery map.
-    #[arg(long, value_name = "RPM", default_value_t = 500.0)]
+    #[arg(
+        long,
+        value_name = "RPM",
+        default_value_t = 500.0,
+        allow_negative_numbers = true
+    )]
     pub speed_min_rpm: f64,
-    #[arg(long, value_name = "RPM", default_value_t = 6000.0)]
+    #[arg(
+        long,
+        value_name = "RPM",
+        default_value_t = 6000.0,
+        allow_negative_numbers = true
+    )]
     pub speed_max_rpm: f64,
-    #[arg(long, value_name = "RPM", default_value_t = 100.0)]
+    #[arg(
+        long,
+        value_name = "RPM",
+        default_value_t = 100.0,
+        allow_negative_numbers = true
+    )]
     pub speed_step_rpm: f64,
     /// EM powers of the validation sweep, at the chosen base speed (the chosen power is added).
     #[arg(
         long,
         value_name = "KW,...",
         value_delimiter = ',',
-        default_value = "5,10,15,20,25,30,35,40"
+        default_value = "5,10,15,20,25,30,35,40",
+        allow_negative_numbers = true
     )]
     pub validate_kw: Vec<f64>,
 }
@@ -141,20 +182,31 @@ pub struct CapacityArgs {
     #[command(flatten)]
     pub common: CommonArgs,
     /// Weighted CO2 target, g/km (paper: 48 g/km gives 25 kWh).
-    #[arg(long, value_name = "G_KM", default_value_t = 48.0)]
+    #[arg(
+        long,
+        value_name = "G_KM",
+        default_value_t = 48.0,
+        allow_negative_numbers = true
+    )]
     pub target_co2: f64,
     /// Tentative capacity E_Tent of eq. 5, kWh [default: the spec's pack energy].
-    #[arg(long, value_name = "KWH")]
+    #[arg(long, value_name = "KWH", allow_negative_numbers = true)]
     pub tentative_kwh: Option<f64>,
     /// The largest capacity the target sizing may choose, kWh.
-    #[arg(long, value_name = "KWH", default_value_t = 60.0)]
+    #[arg(
+        long,
+        value_name = "KWH",
+        default_value_t = 60.0,
+        allow_negative_numbers = true
+    )]
     pub max_kwh: f64,
     /// Capacities of the sweep (Table 4), kWh.
     #[arg(
         long,
         value_name = "KWH,...",
         value_delimiter = ',',
-        default_value = "5,10,15,20,25,30,35,40"
+        default_value = "5,10,15,20,25,30,35,40",
+        allow_negative_numbers = true
     )]
     pub sweep: Vec<f64>,
 }

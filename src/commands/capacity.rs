@@ -9,15 +9,17 @@ use hevsize::report::plot::{Chart, PALETTE};
 use hevsize::report::trace::trace_csv;
 use hevsize::sim::{Manager, Options, Start, simulate};
 use hevsize::sizing::capacity::{
-    CapacityRow, EmRequirement, Estimate, Iteration, LinearFit, LocusPoint, TargetError,
-    battery_for_capacity, em_requirement, ice_torque_locus, linear_fit, size_for_target, sweep,
+    CapacityError, CapacityRow, EmRequirement, Estimate, Iteration, LinearFit, LocusPoint,
+    MAX_CAPACITY_KWH, MIN_CAPACITY_KWH, TargetError, battery_for_capacity, em_requirement,
+    ice_torque_locus, linear_fit, size_for_target, sweep,
 };
 use hevsize::sizing::ev_performance::{
     EvPerformance, TractionPoint, ev_performance, traction_curve,
 };
 use hevsize::sizing::pack::{PackDesign, design_pack};
-use hevsize::wltp::cd_cs::{CdCsError, CdCsTest, OvcResults, PhaseResult};
+use hevsize::wltp::cd_cs::{CdCsTest, OvcResults, PhaseResult};
 
+use super::flags::{MAX_CO2_G_KM, between, list_between, number, positive_up_to};
 use super::{Failure, Header, Progress, finish, load, out_dir, to_toml};
 use crate::cli::CapacityArgs;
 
@@ -85,37 +87,35 @@ struct BatteryOut {
     equivalent_cells_in_parallel: f64,
 }
 
+/// Every flag in its range before any work starts.
 fn check_args(a: &CapacityArgs) -> Result<(), Failure> {
-    let bad = |flag: &str, v: f64, valid: &str| {
-        Err(Failure::Usage(format!("--{flag} {v}: must be {valid}")))
-    };
-    if !(a.target_co2.is_finite() && a.target_co2 > 0.0) {
-        return bad("target-co2", a.target_co2, "a CO2 in g/km > 0");
-    }
-    if !(a.max_kwh.is_finite() && a.max_kwh > 0.0) {
-        return bad("max-kwh", a.max_kwh, "> 0");
-    }
-    if let Some(e) = a
-        .tentative_kwh
-        .filter(|e| !(e.is_finite() && *e > 0.0 && *e <= a.max_kwh))
-    {
-        return bad(
+    positive_up_to("target-co2", a.target_co2, MAX_CO2_G_KM, "g/km")?;
+    between(
+        "max-kwh",
+        a.max_kwh,
+        MIN_CAPACITY_KWH,
+        MAX_CAPACITY_KWH,
+        "kWh",
+    )?;
+    if let Some(e) = a.tentative_kwh {
+        between(
             "tentative-kwh",
             e,
-            &format!("in (0, --max-kwh = {}]", a.max_kwh),
-        );
+            MIN_CAPACITY_KWH,
+            a.max_kwh,
+            "kWh (up to --max-kwh)",
+        )?;
     }
-    if let Some(&e) = a.sweep.iter().find(|e| !(e.is_finite() && **e > 0.0)) {
-        return bad("sweep", e, "a list of capacities > 0");
-    }
-    Ok(())
+    list_between("sweep", &a.sweep, MIN_CAPACITY_KWH, MAX_CAPACITY_KWH, "kWh")
 }
 
-fn cd_failure(e: CdCsError) -> Failure {
-    match e {
-        CdCsError::Miss(m) => Failure::Miss(m),
-        other => Failure::Infeasible(other.to_string()),
-    }
+/// A capacity whose CD+CS test failed: named, so that a sweep's failure says which point.
+fn capacity_failure(e: CapacityError) -> Failure {
+    Failure::Infeasible(format!(
+        "the CD+CS test with a {} kWh battery: {}",
+        number(e.capacity_kwh),
+        e.source
+    ))
 }
 
 pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
@@ -169,10 +169,10 @@ pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
         || sweep(&sized, cycle, &args.sweep),
     );
     let target = target.map_err(|e| match e {
-        TargetError::Capacity(c) => cd_failure(c.source),
+        TargetError::Capacity(c) => capacity_failure(c),
         other => Failure::Infeasible(other.to_string()),
     })?;
-    let rows = rows.map_err(|e| cd_failure(e.source))?;
+    let rows = rows.map_err(capacity_failure)?;
 
     // 6. The pack for the sized capacity.
     let battery = battery_for_capacity(&sized.drive.battery, target.row.capacity_kwh);

@@ -1,6 +1,7 @@
 //! One file per command: each loads its inputs, calls the library and writes its report.
 
 pub mod capacity;
+pub mod flags;
 pub mod power;
 pub mod simulate;
 pub mod validate;

@@ -17,6 +17,10 @@ use hevsize::sizing::power::{
 };
 use hevsize::wltp::charge_sustaining::TuneError;
 
+use super::flags::{
+    MAX_EM_POWER_KW, MAX_EM_SPEED_RPM, MAX_RECOVERY_MAP_CELLS, grid, grid_len, list_between,
+    number, positive_up_to, refuse,
+};
 use super::{Failure, Header, Progress, finish, load, out_dir, to_toml};
 use crate::cli::PowerArgs;
 
@@ -78,51 +82,61 @@ struct Em {
     max_efficiency: f64,
 }
 
-/// Values from `min` to `max` (inclusive, within rounding) in steps of `step`.
-fn grid(min: f64, max: f64, step: f64) -> Vec<f64> {
-    let n = ((max - min) / step + 1e-9).floor() as usize;
-    (0..=n).map(|k| min + k as f64 * step).collect()
-}
-
+/// Every flag in its range and the recovery map within [`MAX_RECOVERY_MAP_CELLS`], before any
+/// work starts.
 fn check_args(a: &PowerArgs) -> Result<(), Failure> {
-    let bad = |flag: &str, v: f64, valid: &str| {
-        Err(Failure::Usage(format!("--{flag} {v}: must be {valid}")))
-    };
     if !(a.target_recovery > 0.0 && a.target_recovery <= 1.0) {
-        return bad(
+        return Err(refuse(
             "target-recovery",
             a.target_recovery,
             "a share in (0, 1] (a recovery above 100 % does not exist)",
-        );
+        ));
     }
-    if let Some(p) = a.em_power_kw.filter(|p| !(p.is_finite() && *p > 0.0)) {
-        return bad("em-power-kw", p, "> 0");
+    if let Some(p) = a.em_power_kw {
+        positive_up_to("em-power-kw", p, MAX_EM_POWER_KW, "kW")?;
     }
-    if let Some(w) = a.em_base_speed_rpm.filter(|w| !(w.is_finite() && *w > 0.0)) {
-        return bad("em-base-speed-rpm", w, "> 0");
+    if let Some(w) = a.em_base_speed_rpm {
+        positive_up_to("em-base-speed-rpm", w, MAX_EM_SPEED_RPM, "rpm")?;
     }
     if let Some(e) = a.em_efficiency.filter(|e| !(*e > 0.0 && *e <= 1.0)) {
-        return bad("em-efficiency", e, "in (0, 1]");
+        return Err(refuse("em-efficiency", e, "in (0, 1]"));
     }
-    for (flag, v) in [
-        ("power-step-kw", a.power_step_kw),
-        ("speed-step-rpm", a.speed_step_rpm),
-        ("speed-min-rpm", a.speed_min_rpm),
-    ] {
-        if !(v.is_finite() && v > 0.0) {
-            return bad(flag, v, "> 0");
-        }
+    positive_up_to("power-max-kw", a.power_max_kw, MAX_EM_POWER_KW, "kW")?;
+    positive_up_to(
+        "power-step-kw",
+        a.power_step_kw,
+        a.power_max_kw,
+        "kW (up to --power-max-kw)",
+    )?;
+    positive_up_to("speed-max-rpm", a.speed_max_rpm, MAX_EM_SPEED_RPM, "rpm")?;
+    positive_up_to(
+        "speed-min-rpm",
+        a.speed_min_rpm,
+        a.speed_max_rpm,
+        "rpm (up to --speed-max-rpm)",
+    )?;
+    positive_up_to("speed-step-rpm", a.speed_step_rpm, MAX_EM_SPEED_RPM, "rpm")?;
+    let cells = grid_len(a.power_step_kw, a.power_max_kw, a.power_step_kw)
+        * grid_len(a.speed_min_rpm, a.speed_max_rpm, a.speed_step_rpm);
+    if cells > MAX_RECOVERY_MAP_CELLS {
+        return Err(Failure::Usage(format!(
+            "the recovery map of --power-step-kw {} to --power-max-kw {} by --speed-step-rpm {} from --speed-min-rpm {} to --speed-max-rpm {} has {} cells, at most {} are allowed: take coarser steps",
+            number(a.power_step_kw),
+            number(a.power_max_kw),
+            number(a.speed_step_rpm),
+            number(a.speed_min_rpm),
+            number(a.speed_max_rpm),
+            number(cells),
+            number(MAX_RECOVERY_MAP_CELLS)
+        )));
     }
-    if a.power_max_kw.is_nan() || a.power_max_kw < a.power_step_kw {
-        return bad("power-max-kw", a.power_max_kw, "at least --power-step-kw");
-    }
-    if a.speed_max_rpm.is_nan() || a.speed_max_rpm < a.speed_min_rpm {
-        return bad("speed-max-rpm", a.speed_max_rpm, "at least --speed-min-rpm");
-    }
-    if let Some(&p) = a.validate_kw.iter().find(|p| !(p.is_finite() && **p > 0.0)) {
-        return bad("validate-kw", p, "a list of powers > 0");
-    }
-    Ok(())
+    list_between(
+        "validate-kw",
+        &a.validate_kw,
+        f64::MIN_POSITIVE,
+        MAX_EM_POWER_KW,
+        "kW",
+    )
 }
 
 pub fn run(args: &PowerArgs) -> Result<(), Failure> {

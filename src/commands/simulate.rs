@@ -9,6 +9,7 @@ use hevsize::report::{OutDir, trace::trace_csv};
 use hevsize::sim::{Manager, Options, Run, Start, simulate};
 use hevsize::wltp::charge_sustaining::{CsCheck, TuneError, tune_s};
 
+use super::flags::{MAX_EQUIVALENCE_FACTOR, between};
 use super::{Failure, Header, finish, load, out_dir, to_toml};
 use crate::cli::{EmsChoice, SimulateArgs};
 
@@ -64,12 +65,14 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
             battery.soc_min, battery.soc_max
         )));
     }
-    if let Some(s) = args.s
-        && !(s.is_finite() && s >= 0.0)
-    {
-        return Err(Failure::Usage(format!(
-            "--s {s}: the equivalence factor must be a number >= 0"
-        )));
+    if let Some(s) = args.s {
+        between(
+            "s",
+            s,
+            0.0,
+            MAX_EQUIVALENCE_FACTOR,
+            "(an equivalence factor)",
+        )?;
     }
     let battery_mass_kg = if ice_only { 0.0 } else { battery.mass_kg() };
     let demand = Demand::new(vehicle, cycle, battery_mass_kg);

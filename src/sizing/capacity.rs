@@ -241,8 +241,11 @@ fn next_capacity(
     Ok((phi_tar, r_tar, e_tar))
 }
 
-/// The smallest capacity the target sizing tries, kWh.
-const MIN_CAPACITY_KWH: f64 = 0.5;
+/// The smallest capacity the target sizing tries (and the sweep takes), kWh.
+pub const MIN_CAPACITY_KWH: f64 = 0.5;
+
+/// The largest capacity the pipeline takes, kWh: a plug-in pack of five tonnes or so.
+pub const MAX_CAPACITY_KWH: f64 = 500.0;
 
 const MAX_ITERATIONS: usize = 12;
 

@@ -648,16 +648,15 @@ fn soc_init_outside_the_window() {
 
 #[test]
 fn negative_s() {
-    // Separated from its flag, `-1` is refused by the argument parser (also exit 2).
-    let failed = mhev_run_failing(&["--s", "-1"]);
-    assert_eq!(failed.code, EXIT_INVALID, "{}", failed.stderr);
-    // Attached to it, the value reaches the program's own check.
-    let failed = mhev_run_failing(&["--s=-1"]);
-    assert_eq!(failed.code, EXIT_INVALID, "{}", failed.stderr);
-    assert_says(
-        &failed.stderr,
-        "the equivalence factor must be a number >= 0",
-    );
+    // Separated from its flag or attached to it, `-1` reaches the program's own range check.
+    for args in [&["--s", "-1"][..], &["--s=-1"][..]] {
+        let failed = mhev_run_failing(args);
+        assert_eq!(failed.code, EXIT_INVALID, "{}", failed.stderr);
+        assert_says(
+            &failed.stderr,
+            "--s -1: must be in [0, 100] (an equivalence factor)",
+        );
+    }
 }
 
 #[test]
@@ -1234,7 +1233,7 @@ fn negative_co2_target() {
         ],
     );
     assert_eq!(failed.code, EXIT_INVALID, "{}", failed.stderr);
-    assert_says(&failed.stderr, "--target-co2 -5: must be a CO2 in g/km > 0");
+    assert_says(&failed.stderr, "--target-co2 -5: must be in (0, 1000] g/km");
 }
 
 #[test]

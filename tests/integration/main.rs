@@ -2,6 +2,7 @@
 
 mod bad_input;
 mod capacity;
+mod flags;
 mod power;
 mod properties;
 mod scale;
