@@ -225,12 +225,14 @@ pub fn simulate(
             Manager::Ecms(policy) => {
                 let (next, s) = policy.step(level, soc);
                 level = next;
-                let split = match ecms.decide(step, soc, s) {
-                    Ok(split) => split,
-                    Err(short) if options.allow_misses => best_effort(&ecms, step, soc, s)
-                        .ok_or_else(|| {
-                            miss(step, short.available_nm, "nothing can be delivered")
-                        })?,
+                // A miss is counted as in the conventional vehicle: the step delivers what it
+                // can, and where it can deliver nothing the driveline is opened.
+                let (split, plant_step, missed) = match ecms.decide(step, soc, s) {
+                    Ok(split) => (split, *step, false),
+                    Err(_) if options.allow_misses => match best_effort(&ecms, step, soc, s) {
+                        Some(split) => (split, *step, true),
+                        None => (Split::OFF, decoupled(step), true),
+                    },
                     Err(short) => {
                         return Err(miss(
                             step,
@@ -239,7 +241,9 @@ pub fn simulate(
                         ));
                     }
                 };
-                (hybrid_step(vehicle, step, soc, split)?, s)
+                let mut outcome = hybrid_step(vehicle, &plant_step, soc, split)?;
+                outcome.totals.trace_misses = usize::from(missed);
+                (outcome, s)
             }
         };
         let totals = &mut phase_totals[step.phase.min(phases.max(1) - 1)];
@@ -279,6 +283,16 @@ fn miss(step: &StepDemand, available_nm: f64, what: &str) -> TraceMiss {
         demand_nm: step.shaft_torque_nm,
         available_nm,
         what: what.to_string(),
+    }
+}
+
+/// A step with the converter open and the shaft at rest: nothing reaches the wheels.
+fn decoupled(step: &StepDemand) -> StepDemand {
+    StepDemand {
+        converter: Converter::Open,
+        shaft_speed_rad_s: 0.0,
+        shaft_torque_nm: 0.0,
+        ..*step
     }
 }
 
@@ -438,10 +452,12 @@ fn hybrid_step(
     let drive = &vehicle.drive;
     let (engine, motor, battery) = (&vehicle.engine, &drive.motor, &drive.battery);
     let dt = step.duration_s;
-    let w = if step.kind == StepKind::Standstill {
-        0.0
-    } else {
-        step.shaft_speed_rad_s
+    // Decoupled from the wheels (standstill, converter open), a running engine idles.
+    let decoupled = step.kind == StepKind::Standstill || step.converter == Converter::Open;
+    let w = match (decoupled && split.engine_on, step.kind) {
+        (true, _) => engine.idle_speed_rad_s,
+        (false, StepKind::Standstill) => 0.0,
+        (false, _) => step.shaft_speed_rad_s,
     };
     let mut out = base_outcome(step, soc);
     let em_power_w = if w > 0.0 {
@@ -490,6 +506,7 @@ fn hybrid_step(
     let shaft_nm = split.engine_torque_nm + split.em_torque_nm;
     out.record.brake_torque_nm = driveline(vehicle, step, shaft_nm, t);
     out.record.mode = match (step.kind, split.engine_on) {
+        _ if decoupled && split.engine_on => Mode::IdleCharge,
         (StepKind::Standstill, _) => Mode::Standstill,
         (StepKind::Braking, _) if split.em_torque_nm < 0.0 => Mode::Regen,
         (StepKind::Braking, _) => Mode::FrictionBrake,

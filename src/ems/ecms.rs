@@ -15,6 +15,7 @@
 
 use super::Split;
 use crate::demand::{StepDemand, StepKind};
+use crate::powertrain::transmission::Converter;
 use crate::powertrain::{battery::Battery, engine::Engine, motor::Motor};
 use crate::vehicle::EcmsSettings;
 
@@ -97,17 +98,16 @@ impl Ecms<'_> {
 
     /// The torque split of least equivalent consumption for a step starting at `soc`.
     pub fn decide(&self, step: &StepDemand, soc: f64, s: f64) -> Result<Split, Shortfall> {
-        let off = Split {
-            engine_on: false,
-            engine_torque_nm: 0.0,
-            em_torque_nm: 0.0,
-        };
+        let off = Split::OFF;
         let t_req = step.shaft_torque_nm;
-        if step.kind == StepKind::Standstill || (step.kind == StepKind::Braking && t_req == 0.0) {
+        let ocv_v = self.battery.open_circuit_voltage_v(soc);
+        if step.kind == StepKind::Standstill || step.converter == Converter::Open {
+            return Ok(self.decoupled(step, soc, s, ocv_v));
+        }
+        if step.kind == StepKind::Braking && t_req == 0.0 {
             return Ok(off);
         }
         let w = step.shaft_speed_rad_s;
-        let ocv_v = self.battery.open_circuit_voltage_v(soc);
         let dt = step.duration_s;
         let lhv = self.engine.fuel.lower_heating_value_j_kg;
         let eta_max = self.settings.ice_max_efficiency;
@@ -134,18 +134,50 @@ impl Ecms<'_> {
                     );
                 }
             }
-            return Ok(best.split().unwrap_or(off));
+            let regen = best.split().unwrap_or(off);
+            let p_em = self.motor.electric_power_w(w, regen.em_torque_nm);
+            if self.battery_allows(ocv_v, soc, dt, p_em, true) {
+                return Ok(regen);
+            }
+            // At the SoC floor, braking too light to pay the auxiliaries and the spinning EM:
+            // the engine runs with K0 closed and the EM charges, as in traction.
+            return Ok(self
+                .best_traction(step, soc, s, ocv_v, true, false)
+                .unwrap_or(regen));
         }
 
         // Traction: inside the SoC window if any candidate allows it; else, as a last resort,
         // the engine alone with the EM at zero torque, since the auxiliaries and the spinning
         // machine's idle losses draw on the battery whatever the controller decides.
-        let traction = |window: bool| self.best_traction(step, soc, s, ocv_v, window);
+        let traction = |window: bool| self.best_traction(step, soc, s, ocv_v, window, true);
         traction(true)
             .or_else(|| traction(false))
             .ok_or_else(|| Shortfall {
                 available_nm: self.traction_limit_nm(w),
             })
+    }
+
+    /// A step with engine and EM decoupled from the wheels (standstill, or the converter open
+    /// below lock-up): everything off while the battery can pay the auxiliaries (and the idling
+    /// EM) within its SoC window; at the floor the engine idles with K0 closed and the EM
+    /// charges (idle charging), with the split of least equivalent consumption, eq. 8-10.
+    fn decoupled(&self, step: &StepDemand, soc: f64, s: f64, ocv_v: f64) -> Split {
+        let em_idle_power_w = if step.kind == StepKind::Standstill {
+            0.0
+        } else {
+            self.motor.electric_power_w(step.shaft_speed_rad_s, 0.0)
+        };
+        if self.battery_allows(ocv_v, soc, step.duration_s, em_idle_power_w, true) {
+            return Split::OFF;
+        }
+        let idling = StepDemand {
+            kind: StepKind::Traction,
+            shaft_speed_rad_s: self.engine.idle_speed_rad_s,
+            shaft_torque_nm: 0.0,
+            ..*step
+        };
+        self.best_traction(&idling, soc, s, ocv_v, true, false)
+            .unwrap_or(Split::OFF)
     }
 
     /// The engine's full load at a shaft speed, or zero where it cannot run (below idle, above
@@ -164,7 +196,8 @@ impl Ecms<'_> {
         self.engine_full_load_nm(w) + self.motor.max_torque_nm(w)
     }
 
-    /// The traction candidate of least equivalent consumption, if any is allowed.
+    /// The traction candidate of least equivalent consumption, if any is allowed; `electric`
+    /// offers the EM alone with K0 open.
     fn best_traction(
         &self,
         step: &StepDemand,
@@ -172,12 +205,9 @@ impl Ecms<'_> {
         s: f64,
         ocv_v: f64,
         window: bool,
+        electric: bool,
     ) -> Option<Split> {
-        let off = Split {
-            engine_on: false,
-            engine_torque_nm: 0.0,
-            em_torque_nm: 0.0,
-        };
+        let off = Split::OFF;
         let (t_req, w, dt) = (
             step.shaft_torque_nm,
             step.shaft_speed_rad_s,
@@ -189,7 +219,10 @@ impl Ecms<'_> {
         let n = self.settings.torque_grid_points;
         let mut best = Cheapest::default();
         // Traction. Engine off, K0 open: the EM alone, up to the pure-electric speed limit.
-        if window && t_req <= em_max && step.speed_m_s <= self.settings.electric_drive_max_speed_m_s
+        if electric
+            && window
+            && t_req <= em_max
+            && step.speed_m_s <= self.settings.electric_drive_max_speed_m_s
         {
             let p_em = self.motor.electric_power_w(w, t_req);
             if self.battery_allows(ocv_v, soc, dt, p_em, window) {

@@ -24,6 +24,9 @@ pub enum Mode {
     Overrun,
     /// Braking on the friction brakes alone.
     FrictionBrake,
+    /// Engine and EM decoupled from the wheels (standstill, converter open): the engine idles
+    /// and the EM charges, because the battery is at its SoC floor.
+    IdleCharge,
 }
 
 impl Mode {
@@ -37,6 +40,7 @@ impl Mode {
             Mode::Regen => "regen",
             Mode::Overrun => "overrun",
             Mode::FrictionBrake => "friction_brake",
+            Mode::IdleCharge => "idle_charge",
         }
     }
 }
@@ -47,4 +51,13 @@ pub struct Split {
     pub engine_on: bool,
     pub engine_torque_nm: f64,
     pub em_torque_nm: f64,
+}
+
+impl Split {
+    /// Engine off, EM at zero torque.
+    pub const OFF: Split = Split {
+        engine_on: false,
+        engine_torque_nm: 0.0,
+        em_torque_nm: 0.0,
+    };
 }

@@ -3,10 +3,12 @@
 mod bad_input;
 mod capacity;
 mod flags;
+mod misses;
 mod power;
 mod properties;
 mod scale;
 mod simulate;
+mod soc_window;
 
 /// Asserts that two report directories hold the same `files` files, byte for byte.
 pub fn assert_same_reports(a: &std::path::Path, b: &std::path::Path, files: usize) {

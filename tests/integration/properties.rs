@@ -26,6 +26,7 @@ use hevsize::ems::equivalence::SPolicy;
 use hevsize::powertrain::battery::{Battery, Cell, PowerLimit};
 use hevsize::powertrain::motor::Motor;
 use hevsize::powertrain::road::Body;
+use hevsize::powertrain::transmission::Converter;
 use hevsize::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
 use hevsize::sizing::power::{BrakingPoint, recovered_energy_share};
 use hevsize::table::{Table1, Table2};
@@ -394,8 +395,26 @@ proptest! {
         let t_req = step.shaft_torque_nm;
         let (t_ice, t_em) = (split.engine_torque_nm, split.em_torque_nm);
         prop_assert!(t_ice.is_finite() && t_em.is_finite(), "{split:?}");
-        if step.kind == StepKind::Standstill {
-            prop_assert!(!split.engine_on && t_ice == 0.0 && t_em == 0.0, "{split:?}");
+        if step.kind == StepKind::Standstill || step.converter == Converter::Open {
+            // Decoupled from the wheels: all off, or idle charging where the battery could not
+            // pay the auxiliaries (and the idling EM) within its window.
+            if !split.engine_on {
+                prop_assert!(t_ice == 0.0 && t_em == 0.0, "{split:?}");
+                return Ok(());
+            }
+            let idle = v.engine.idle_speed_rad_s;
+            prop_assert!(t_em <= 0.0 && t_ice + t_em == 0.0, "{split:?}");
+            prop_assert!(t_ice <= v.engine.max_torque_nm(idle), "{split:?}");
+            prop_assert!(-t_em <= v.drive.motor.max_torque_nm(idle), "{split:?}");
+            let em_idle_w = if step.kind == StepKind::Standstill {
+                0.0
+            } else {
+                v.drive.motor.electric_power_w(w, 0.0)
+            };
+            let pays = battery.current_a(soc, case.aux_w + em_idle_w).is_ok_and(|i| {
+                battery.current_allowed(i) && battery.soc_after(soc, i, step.duration_s) >= battery.soc_min
+            });
+            prop_assert!(!pays, "idle charging where the battery pays the auxiliaries: {split:?}");
             return Ok(());
         }
         // engine torque within [0, full load] when on, zero when off
@@ -418,8 +437,22 @@ proptest! {
                     "T_ICE + T_EM = {sum} for T_req = {t_req}: {split:?}"
                 );
             }
+            StepKind::Braking if split.engine_on => {
+                // The engine runs in braking only where the zero-torque draw (auxiliaries and
+                // spinning EM) would leave the battery's window or limits: it then charges.
+                let draw = battery.current_a(soc, v.drive.motor.electric_power_w(w, 0.0) + case.aux_w);
+                let pays = draw.is_ok_and(|i| {
+                    let next = battery.soc_after(soc, i, step.duration_s);
+                    battery.current_allowed(i) && next >= battery.soc_min && next <= battery.soc_max
+                });
+                prop_assert!(!pays, "engine on while braking and the battery pays: {split:?}");
+                let sum = t_ice + t_em;
+                prop_assert!(
+                    (sum - t_req).abs() <= 1e-9 * t_req.abs().max(1.0) && t_em < t_req,
+                    "T_ICE + T_EM = {sum} for T_req = {t_req}: {split:?}"
+                );
+            }
             StepKind::Braking => {
-                prop_assert!(!split.engine_on, "engine on while braking: {split:?}");
                 prop_assert!(t_em <= 0.0 && t_em >= t_req,
                     "braking T_EM {t_em} outside [{t_req}, 0]");
             }

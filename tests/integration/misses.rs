@@ -1,0 +1,97 @@
+//! Trace misses are counted the same way under every energy manager (issue 8, item 8): with
+//! misses allowed, a step the powertrain cannot meet delivers what it can and counts one miss,
+//! whether the engine runs alone or the ECMS splits the demand.
+
+use hevsize::cycle::Cycle;
+use hevsize::demand::{Demand, StepKind};
+use hevsize::ems::equivalence::SPolicy;
+use hevsize::sim::{Manager, Options, Run, Start, simulate};
+use hevsize::vehicle::Vehicle;
+
+use super::shipped_vehicle;
+
+fn mild_hybrid() -> Vehicle {
+    hevsize::spec::load(&shipped_vehicle("p2_mhev")).expect("the shipped spec loads")
+}
+
+/// Runs `cycle` with misses allowed, under ECMS at s = 2.5 or ICE-only, keeping the trace.
+fn run(v: &Vehicle, cycle: &Cycle, manager: Manager) -> (Run, Demand) {
+    let battery_mass_kg = match manager {
+        Manager::IceOnly => 0.0,
+        Manager::Ecms(_) => v.drive.battery.mass_kg(),
+    };
+    let demand = Demand::new(v, cycle, battery_mass_kg);
+    let soc = v.drive.soc_initial;
+    let start = Start {
+        soc,
+        level: SPolicy::Constant(2.5).initial_level(soc),
+    };
+    let options = Options {
+        allow_misses: true,
+        keep_trace: true,
+    };
+    let run = simulate(v, &demand, cycle.phases.len(), manager, start, options)
+        .expect("with misses allowed the run ends");
+    (run, demand)
+}
+
+/// Traction steps whose delivered shaft torque (engine plus EM, from the trace) falls short of
+/// the demand: the misses counted independently of the simulation's own count.
+fn short_traction_steps(run: &Run, demand: &Demand) -> usize {
+    run.records
+        .iter()
+        .zip(&demand.steps)
+        .filter(|(r, d)| {
+            d.kind == StepKind::Traction
+                && r.engine_torque_nm + r.em_torque_nm < d.shaft_torque_nm - 1e-6
+        })
+        .count()
+}
+
+const ECMS: Manager = Manager::Ecms(SPolicy::Constant(2.5));
+
+#[test]
+fn a_vehicle_too_heavy_for_its_powertrain_counts_its_misses_under_ecms() {
+    // Today's main: ICE-only counts 939 misses on the WLTC at 100 t, the ECMS 0 ("balanced").
+    let mut v = mild_hybrid();
+    v.body.mass_kg = 100_000.0;
+    let cycle = Cycle::wltc_class3b();
+    let (ice, _) = run(&v, &cycle, Manager::IceOnly);
+    let (ecms, demand) = run(&v, &cycle, ECMS);
+    let (n_ice, n_ecms) = (ice.totals.trace_misses, ecms.totals.trace_misses);
+    assert!(n_ice > 500, "ICE-only counts {n_ice}");
+    // The EM adds its torque to the engine's, so the hybrid misses fewer steps, but not many
+    // fewer: a 100 t vehicle is beyond both.
+    assert!(
+        n_ecms <= n_ice && n_ecms as f64 >= 0.8 * n_ice as f64,
+        "ECMS counts {n_ecms}, ICE-only {n_ice}"
+    );
+    // every counted miss is a step that delivered less than asked, and no other
+    assert_eq!(n_ecms, short_traction_steps(&ecms, &demand));
+    let e = ecms.totals.energy_balance_error();
+    assert!(e.abs() < 1e-9, "energy balance error {e:e}");
+}
+
+#[test]
+fn a_cycle_beyond_every_engine_speed_counts_misses_under_ecms_too() {
+    // Today's main: ICE-only counts its misses while the ECMS exits 3 ("the battery cannot
+    // supply the auxiliaries" at 28 000 rpm). Up to 250 km/h at 2 km/h per second, then stop.
+    let mut csv = String::from("time_s,speed_kmh,phase\n");
+    for t in 0..=300 {
+        let v = if t < 280 { (2 * t).min(250) } else { 0 };
+        csv.push_str(&format!("{t},{v},Fast\n"));
+    }
+    let cycle = Cycle::parse_csv("fast", &csv).unwrap();
+    let v = mild_hybrid();
+    let (ice, _) = run(&v, &cycle, Manager::IceOnly);
+    let (ecms, demand) = run(&v, &cycle, ECMS);
+    let (n_ice, n_ecms) = (ice.totals.trace_misses, ecms.totals.trace_misses);
+    assert!(n_ice > 100, "ICE-only counts {n_ice}");
+    assert!(
+        n_ecms <= n_ice && n_ecms as f64 >= 0.8 * n_ice as f64,
+        "ECMS counts {n_ecms}, ICE-only {n_ice}"
+    );
+    assert_eq!(n_ecms, short_traction_steps(&ecms, &demand));
+    let e = ecms.totals.energy_balance_error();
+    assert!(e.abs() < 1e-9, "energy balance error {e:e}");
+}
