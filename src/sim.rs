@@ -192,6 +192,9 @@ pub struct Run {
     pub totals: Totals,
     pub start: Start,
     pub end: Start,
+    /// The least and the greatest equivalence factor the steps ran at (ECMS; `None` for the
+    /// conventional vehicle and an empty cycle), kept whether or not the trace is.
+    pub s_range: Option<(f64, f64)>,
 }
 
 /// Runs `demand` (one cycle) through the powertrain.
@@ -211,6 +214,7 @@ pub fn simulate(
     });
     let mut soc = start.soc;
     let mut level = start.level;
+    let mut s_range: Option<(f64, f64)> = None;
     let drive = &vehicle.drive;
     let ecms = Ecms {
         engine: &vehicle.engine,
@@ -225,6 +229,7 @@ pub fn simulate(
             Manager::Ecms(policy) => {
                 let (next, s) = policy.step(level, soc);
                 level = next;
+                s_range = Some(s_range.map_or((s, s), |(lo, hi)| (lo.min(s), hi.max(s))));
                 // A miss is counted as in the conventional vehicle: the step delivers what it
                 // can, and where it can deliver nothing the driveline is opened.
                 let (split, plant_step, missed) = match ecms.decide(step, soc, s) {
@@ -264,6 +269,7 @@ pub fn simulate(
         totals,
         start,
         end: Start { soc, level },
+        s_range,
     })
 }
 

@@ -98,16 +98,18 @@ pub struct CapacityRow {
     pub s_mid: f64,
 }
 
-/// Runs the CD+CS test on `vehicle` with a battery of `capacity_kwh`.
+/// Runs the CD+CS test on `vehicle` with a battery of `capacity_kwh`; `keep_trace` keeps the
+/// cycles' traces in the test (for a report).
 pub fn evaluate_capacity(
     vehicle: &Vehicle,
     cycle: &Cycle,
     capacity_kwh: f64,
+    keep_trace: bool,
 ) -> Result<(CapacityRow, CdCsTest), CdCsError> {
     let v = vehicle.with_battery(battery_for_capacity(&vehicle.drive.battery, capacity_kwh));
     let mass = v.drive.battery.mass_kg();
     let demand = Demand::new(&v, cycle, mass);
-    let test = run_cd_cs_test(&v, cycle, &demand)?;
+    let test = run_cd_cs_test(&v, cycle, &demand, keep_trace)?;
     let r = &test.results;
     let row = CapacityRow {
         capacity_kwh,
@@ -144,7 +146,7 @@ pub fn sweep(
     capacities_kwh
         .par_iter()
         .map(|&e| {
-            evaluate_capacity(vehicle, cycle, e)
+            evaluate_capacity(vehicle, cycle, e, false)
                 .map(|(row, _)| row)
                 .map_err(|source| CapacityError {
                     capacity_kwh: e,
@@ -258,7 +260,8 @@ pub fn size_for_target(
     max_kwh: f64,
 ) -> Result<TargetSizing, TargetError> {
     let eval = |e: f64| {
-        evaluate_capacity(vehicle, cycle, e).map_err(|source| CapacityError {
+        // One test at a time, each with its traces: the last one's are written.
+        evaluate_capacity(vehicle, cycle, e, true).map_err(|source| CapacityError {
             capacity_kwh: e,
             source,
         })

@@ -89,16 +89,34 @@ pub enum CdCsError {
 /// n, and one charge-sustaining confirmation cycle n+1 follows (paper 5.1.2). S_mid, which acts
 /// in both, is tuned so that the confirmation cycle ends at its starting battery energy (the
 /// balance criterion).
+///
+/// With `keep_trace` the cycles 1..=n+1 keep their per-step traces (for a report); without, only
+/// their totals, and the tuner's passes never keep one, so memory does not grow with the number
+/// of passes or of cycles.
 pub fn run_cd_cs_test(
     vehicle: &Vehicle,
     cycle: &Cycle,
     demand: &Demand,
+    keep_trace: bool,
 ) -> Result<CdCsTest, CdCsError> {
     let drive = &vehicle.drive;
     let phases = cycle.phases.len();
-    let options = Options {
+    let traced = Options {
         allow_misses: false,
         keep_trace: true,
+    };
+    let quick = Options {
+        keep_trace: false,
+        ..traced
+    };
+    // Each kept cycle's largest EM current (eq. 7), taken from its trace before the trace goes.
+    let mut peaks_a = Vec::new();
+    let keep = |mut run: Run, peaks_a: &mut Vec<f64>| {
+        peaks_a.push(peak_em_current_a(vehicle, &run));
+        if !keep_trace {
+            run.records = Vec::new();
+        }
+        run
     };
     let base = drive.ecms.policy;
     let soc = drive.soc_initial;
@@ -112,15 +130,16 @@ pub fn run_cd_cs_test(
         if cycles.len() >= MAX_CYCLES {
             return Err(CdCsError::NeverSustains);
         }
-        let run = simulate(vehicle, demand, phases, Manager::Ecms(base), state, options)?;
-        if run.end.level != Level::Low || run.records.iter().any(|r| r.s != base_low(base)) {
+        let run = simulate(vehicle, demand, phases, Manager::Ecms(base), state, traced)?;
+        let low = base_low(base);
+        if run.end.level != Level::Low || run.s_range.is_some_and(|r| r != (low, low)) {
             break;
         }
         state = run.end;
-        cycles.push(run);
+        cycles.push(keep(run, &mut peaks_a));
     }
     let transition_start = state;
-    let run_with = |s_mid: f64, from: Start| {
+    let run_with = |s_mid: f64, from: Start, options: Options| {
         simulate(
             vehicle,
             demand,
@@ -131,13 +150,13 @@ pub fn run_cd_cs_test(
         )
     };
     // Transition and confirmation cycles, both at S_mid.
-    let pair = |s_mid: f64| -> Result<(Run, Run), TraceMiss> {
-        let transition = run_with(s_mid, transition_start)?;
-        let confirmation = run_with(s_mid, transition.end)?;
+    let pair = |s_mid: f64, options: Options| -> Result<(Run, Run), TraceMiss> {
+        let transition = run_with(s_mid, transition_start, options)?;
+        let confirmation = run_with(s_mid, transition.end, options)?;
         Ok((transition, confirmation))
     };
     let tuned = tune_s(
-        |s| pair(s).map(|(_, c)| c),
+        |s| pair(s, quick).map(|(_, c)| c),
         drive.ecms.s_search_min,
         drive.ecms.s_search_max,
         phases,
@@ -147,10 +166,18 @@ pub fn run_cd_cs_test(
         other => CdCsError::Tune(other.to_string()),
     })?;
     let (s_mid, evaluations) = (tuned.s, tuned.evaluations);
-    let (transition, confirmation) = pair(s_mid)?;
-    cycles.push(transition);
-    cycles.push(confirmation);
-    let (results, phase_results) = evaluate(vehicle, cycle, demand, &cycles, s_mid, evaluations);
+    let (transition, confirmation) = pair(s_mid, traced)?;
+    cycles.push(keep(transition, &mut peaks_a));
+    cycles.push(keep(confirmation, &mut peaks_a));
+    let peak_em_current_a = peaks_a.iter().copied().fold(0.0, f64::max);
+    let (results, phase_results) = evaluate(
+        vehicle,
+        cycle,
+        demand,
+        &cycles,
+        (s_mid, evaluations),
+        peak_em_current_a,
+    );
     Ok(CdCsTest {
         cycles,
         phases: phase_results,
@@ -165,14 +192,30 @@ fn base_low(policy: SPolicy) -> f64 {
     }
 }
 
-/// The regulation's results from the cycles 1..=n+1 of a test.
+/// The largest EM current of a run at the pack's nominal voltage, by eq. 7, from its trace.
+fn peak_em_current_a(vehicle: &Vehicle, run: &Run) -> f64 {
+    let battery = &vehicle.drive.battery;
+    let motor = &vehicle.drive.motor;
+    let v_nom = battery.nominal_voltage_v();
+    let r = battery.resistance_ohm(true);
+    run.records
+        .iter()
+        .map(|rec| {
+            let p = motor.electric_power_w(rec.em_speed_rad_s, rec.em_torque_nm);
+            (v_nom - (v_nom * v_nom - 4.0 * r * p).max(0.0).sqrt()) / (2.0 * r)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The regulation's results from the cycles 1..=n+1 of a test, tuned to `(S_mid, tuner
+/// evaluations)`.
 fn evaluate(
     vehicle: &Vehicle,
     cycle: &Cycle,
     demand: &Demand,
     cycles: &[Run],
-    s_mid: f64,
-    evaluations: usize,
+    (s_mid, evaluations): (f64, usize),
+    peak_em_current_a: f64,
 ) -> (OvcResults, Vec<PhaseResult>) {
     let fuel = &vehicle.engine.fuel;
     let km = |m: f64| m / 1000.0;
@@ -231,18 +274,6 @@ fn evaluate(
     };
     let cd_totals = crate::sim::Totals::sum(cd.iter().map(|r| &r.totals));
     let r_cdc = km(cd_totals.distance_m);
-    let battery = &vehicle.drive.battery;
-    let motor = &vehicle.drive.motor;
-    let v_nom = battery.nominal_voltage_v();
-    let r = battery.resistance_ohm(true);
-    let peak_em_current_a = cycles
-        .iter()
-        .flat_map(|run| run.records.iter())
-        .map(|rec| {
-            let p = motor.electric_power_w(rec.em_speed_rad_s, rec.em_torque_nm);
-            (v_nom - (v_nom * v_nom - 4.0 * r * p).max(0.0).sqrt()) / (2.0 * r)
-        })
-        .fold(0.0, f64::max);
     let mut phases = Vec::new();
     let mut k = 0;
     for (c, run) in cycles.iter().enumerate() {

@@ -128,8 +128,8 @@ pub fn tune_s(
         let run = run_at(s)?;
         let change_wh = run.totals.ress_energy_change_wh;
         let balanced = change_wh.abs() <= limit * run.totals.fuel_energy_j / 3600.0;
-        // Whether every step ran at this s (true when no trace was kept).
-        let held = run.records.iter().all(|r| r.s == s);
+        // Whether every step ran at this s.
+        let held = run.s_range.is_none_or(|range| range == (s, s));
         Ok(Point {
             s,
             change_wh,

@@ -173,3 +173,26 @@ fn unreachable_and_bad_targets() {
     assert!(err.contains("needs no plug-in battery"), "{err}");
     assert!(!out.exists());
 }
+
+/// Issue 8, item 9: a sweep point keeps no per-step trace (memory flat in the number of tuner
+/// passes and cycles), and its results are those of the same test with its traces kept.
+#[test]
+fn a_sweep_point_keeps_no_trace_and_gives_the_same_row() {
+    use hevsize::cycle::Cycle;
+    use hevsize::sizing::capacity::evaluate_capacity;
+    let v = hevsize::spec::load(&vehicle()).unwrap();
+    let cycle = Cycle::wltc_class3b();
+    let (row_quick, quick) = evaluate_capacity(&v, &cycle, 10.0, false).unwrap();
+    let (row_traced, traced) = evaluate_capacity(&v, &cycle, 10.0, true).unwrap();
+    assert_eq!(row_quick, row_traced);
+    assert_eq!(quick.results, traced.results);
+    assert!(quick.cycles.len() >= 2);
+    assert!(quick.cycles.iter().all(|r| r.records.is_empty()));
+    assert!(
+        traced
+            .cycles
+            .iter()
+            .all(|r| r.records.len() == cycle.steps())
+    );
+    assert!(row_quick.peak_em_current_a > 0.0);
+}
