@@ -1,11 +1,11 @@
 //! The hevsize binary: parses the command line, runs a command, maps failures to exit codes.
 
-/// `println!` that ignores a closed stdout (`hevsize ... | head`) instead of panicking.
+/// `println!` that ends quietly at a closed stdout (`hevsize ... | head`) and keeps any other
+/// write error for the exit code (see `stdout`).
 macro_rules! outln {
-    ($($arg:tt)*) => {{
-        use std::io::Write as _;
-        let _ = writeln!(std::io::stdout(), $($arg)*);
-    }};
+    ($($arg:tt)*) => {
+        crate::stdout::line(format_args!($($arg)*))
+    };
 }
 
 /// `eprintln!` that ignores a closed stderr.
@@ -18,6 +18,7 @@ macro_rules! errln {
 
 mod cli;
 mod commands;
+mod stdout;
 
 use std::process::ExitCode;
 
@@ -25,20 +26,48 @@ use clap::Parser;
 use commands::Failure;
 
 fn main() -> ExitCode {
-    let cli = cli::Cli::parse();
+    let cli = match cli::Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => usage_error(e),
+    };
+    let json = match &cli.command {
+        cli::Command::Simulate(a) => a.common.json,
+        cli::Command::Power(a) => a.common.json,
+        cli::Command::Capacity(a) => a.common.json,
+        cli::Command::Validate(_) => false,
+    };
     let result = match &cli.command {
         cli::Command::Simulate(a) => commands::simulate::run(a),
         cli::Command::Validate(a) => commands::validate::run(a),
         cli::Command::Power(a) => commands::power::run(a),
         cli::Command::Capacity(a) => commands::capacity::run(a),
     };
-    match result {
+    match result.and_then(|()| stdout::finish().map_err(Failure::Output)) {
         Ok(()) => ExitCode::SUCCESS,
         Err(failure) => {
             report(&failure);
+            if json && !matches!(failure, Failure::Output(_)) {
+                outln!("{}", failure.to_json());
+                let _ = stdout::finish();
+            }
             ExitCode::from(failure.exit_code())
         }
     }
+}
+
+/// A command line clap cannot parse: its message on stderr (exit 2), and with `--json` anywhere
+/// on the line the JSON error object on stdout too. Help and version print as usual (exit 0).
+fn usage_error(e: clap::Error) -> ! {
+    if e.use_stderr() && std::env::args_os().any(|a| a == "--json") {
+        let rendered = e.render().to_string();
+        let message = rendered.lines().next().unwrap_or_default();
+        let message = message.strip_prefix("error: ").unwrap_or(message);
+        outln!(
+            "{}",
+            commands::error_json("usage", message, None, None, None, 2)
+        );
+    }
+    e.exit()
 }
 
 /// Prints a failure on stderr; spec errors with their source line and a caret.

@@ -4,7 +4,6 @@ use serde::Serialize;
 
 use hevsize::demand::Demand;
 use hevsize::powertrain::RPM_TO_RAD_S;
-use hevsize::report::OutDir;
 use hevsize::report::plot::{Chart, PALETTE};
 use hevsize::report::trace::trace_csv;
 use hevsize::sim::{Manager, Options, Start, simulate};
@@ -18,7 +17,7 @@ use hevsize::sizing::ev_performance::{
 use hevsize::sizing::pack::{PackDesign, design_pack};
 use hevsize::wltp::cd_cs::{CdCsError, CdCsTest, OvcResults, PhaseResult};
 
-use super::{Failure, Header, Progress, finish, load, out_dir, to_toml};
+use super::{Failure, Header, Progress, finish, load, open_out_dir, out_dir, to_toml};
 use crate::cli::CapacityArgs;
 
 #[derive(Debug, Serialize)]
@@ -230,7 +229,7 @@ pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
     };
 
     let dir = out_dir(&args.common, "capacity");
-    let mut out = OutDir::create(&dir)?;
+    let mut out = open_out_dir(&dir, "capacity")?;
     out.write("summary.toml", to_toml(&summary).as_bytes())?;
     out.write("sweep.csv", &sweep_csv(&summary.sweep))?;
     out.write(

@@ -31,6 +31,9 @@ pub enum Failure {
     Miss(#[from] TraceMiss),
     #[error("{0}")]
     Infeasible(String),
+    /// The summary could not be written to stdout (a full device; a closed pipe is no failure).
+    #[error("cannot write the summary to stdout: {0}")]
+    Output(std::io::Error),
 }
 
 impl From<TuneError> for Failure {
@@ -45,10 +48,63 @@ impl From<TuneError> for Failure {
 impl Failure {
     pub fn exit_code(&self) -> u8 {
         match self {
-            Failure::Spec(_) | Failure::Cycle(_) | Failure::Usage(_) | Failure::Report(_) => 2,
+            Failure::Spec(_)
+            | Failure::Cycle(_)
+            | Failure::Usage(_)
+            | Failure::Report(_)
+            | Failure::Output(_) => 2,
             Failure::Miss(_) | Failure::Infeasible(_) => 3,
         }
     }
+
+    /// The failure as the JSON object `--json` prints on stdout: `kind`, `message` (as on
+    /// stderr), `file`, `line`, `field` (null where unknown or not applicable), `exit_code`.
+    pub fn to_json(&self) -> String {
+        let (kind, file, line, field) = match self {
+            Failure::Spec(e) => (
+                "spec",
+                Some(e.file.display().to_string()),
+                e.line_column().map(|(line, _)| line),
+                (!e.field.is_empty()).then(|| e.field.clone()),
+            ),
+            Failure::Cycle(e) => ("cycle", Some(e.source_name.clone()), e.line, None),
+            Failure::Usage(_) => ("usage", None, None, None),
+            Failure::Report(e) => ("report", Some(e.dir.display().to_string()), None, None),
+            Failure::Miss(_) => ("trace_miss", None, None, None),
+            Failure::Infeasible(_) => ("infeasible", None, None, None),
+            Failure::Output(_) => ("output", None, None, None),
+        };
+        error_json(kind, &self.to_string(), file, line, field, self.exit_code())
+    }
+}
+
+/// A JSON error object (see [`Failure::to_json`]).
+pub fn error_json(
+    kind: &str,
+    message: &str,
+    file: Option<String>,
+    line: Option<usize>,
+    field: Option<String>,
+    exit_code: u8,
+) -> String {
+    to_json(&ErrorJson {
+        kind,
+        message,
+        file,
+        line,
+        field,
+        exit_code,
+    })
+}
+
+#[derive(serde::Serialize)]
+struct ErrorJson<'a> {
+    kind: &'a str,
+    message: &'a str,
+    file: Option<String>,
+    line: Option<usize>,
+    field: Option<String>,
+    exit_code: u8,
 }
 
 /// The spec file's text and its vehicle.
@@ -116,19 +172,44 @@ pub fn out_dir(common: &CommonArgs, command: &str) -> PathBuf {
     })
 }
 
-/// Moves a finished report into place; with `--json`, prints the summary as JSON and returns
-/// `None` (nothing more to print), else the files written for the text summary.
+/// Opens the out dir for a command's report. Its marker (see `hevsize::report::out_dir`)
+/// records the tool, the command and the command line that wrote it.
+pub fn open_out_dir(dir: &Path, command: &str) -> Result<OutDir, Failure> {
+    let provenance = Provenance {
+        tool: concat!("hevsize ", env!("CARGO_PKG_VERSION")),
+        command,
+        command_line: std::env::args_os()
+            .map(|a| a.to_string_lossy().into_owned())
+            .collect(),
+    };
+    Ok(OutDir::create(dir, &to_toml(&provenance))?)
+}
+
+/// What the marker `.hevsize-report` records after its header.
+#[derive(serde::Serialize)]
+struct Provenance<'a> {
+    tool: &'a str,
+    command: &'a str,
+    command_line: Vec<String>,
+}
+
+/// Moves a finished report into place and tells of leftovers of interrupted runs on stderr;
+/// with `--json`, prints the summary as JSON and returns `None` (nothing more to print), else
+/// the files written for the text summary.
 pub fn finish<T: serde::Serialize>(
     out: OutDir,
     common: &CommonArgs,
     summary: &T,
 ) -> Result<Option<Vec<PathBuf>>, Failure> {
-    let files = out.commit()?;
+    let committed = out.commit()?;
+    for note in &committed.notes {
+        errln!("note: {note}");
+    }
     if common.json {
         outln!("{}", to_json(summary));
         return Ok(None);
     }
-    Ok(Some(files))
+    Ok(Some(committed.files))
 }
 
 /// Serialises a summary as TOML.

@@ -5,7 +5,6 @@ use serde::Serialize;
 
 use hevsize::demand::Demand;
 use hevsize::powertrain::RPM_TO_RAD_S;
-use hevsize::report::OutDir;
 use hevsize::report::plot::{Chart, PALETTE, contour};
 use hevsize::report::trace::trace_csv;
 use hevsize::sim::{Manager, Options, Start, simulate};
@@ -17,7 +16,7 @@ use hevsize::sizing::power::{
 };
 use hevsize::wltp::charge_sustaining::TuneError;
 
-use super::{Failure, Header, Progress, finish, load, out_dir, to_toml};
+use super::{Failure, Header, Progress, finish, load, open_out_dir, out_dir, to_toml};
 use crate::cli::PowerArgs;
 
 #[derive(Debug, Serialize)]
@@ -284,7 +283,7 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
     let distribution =
         braking_distribution(&points, SPEED_BIN_RPM * RPM_TO_RAD_S, POWER_BIN_KW * 1e3);
     let dir = out_dir(&args.common, "power");
-    let mut out = OutDir::create(&dir)?;
+    let mut out = open_out_dir(&dir, "power")?;
     out.write("summary.toml", to_toml(&summary).as_bytes())?;
     out.write("braking_points.csv", &braking_points_csv(&points, p0_w, w0))?;
     out.write("braking_distribution.csv", &distribution_csv(&distribution))?;

@@ -5,11 +5,11 @@ use serde::Serialize;
 use hevsize::demand::Demand;
 use hevsize::ems::equivalence::SPolicy;
 use hevsize::report::summary::{PhaseSummary, SpanSummary, phase_summaries};
-use hevsize::report::{OutDir, trace::trace_csv};
+use hevsize::report::trace::trace_csv;
 use hevsize::sim::{Manager, Options, Run, Start, simulate};
 use hevsize::wltp::charge_sustaining::{CsCheck, TuneError, tune_s};
 
-use super::{Failure, Header, finish, load, out_dir, to_toml};
+use super::{Failure, Header, finish, load, open_out_dir, out_dir, to_toml};
 use crate::cli::{EmsChoice, SimulateArgs};
 
 #[derive(Debug, Serialize)]
@@ -154,7 +154,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
         phases: phase_summaries(cycle, &run, fuel),
     };
     let dir = out_dir(&args.common, "simulate");
-    let mut out = OutDir::create(&dir)?;
+    let mut out = open_out_dir(&dir, "simulate")?;
     out.write("summary.toml", to_toml(&summary).as_bytes())?;
     out.write("trace.csv", &trace_csv(cycle, [run.records.as_slice()]))?;
     let Some(files) = finish(out, &args.common, &summary)? else {
