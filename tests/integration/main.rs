@@ -2,17 +2,22 @@
 
 mod bad_input;
 mod capacity;
+mod out_dir;
 mod power;
 mod properties;
 mod scale;
 mod simulate;
 
-/// Asserts that two report directories hold the same `files` files, byte for byte.
+/// Asserts that two report directories hold the same `files` files, byte for byte, besides the
+/// marker `.hevsize-report` that each holds (it names the out dir in the command line).
 pub fn assert_same_reports(a: &std::path::Path, b: &std::path::Path, files: usize) {
+    const MARKER: &str = ".hevsize-report";
     let names = |d: &std::path::Path| {
+        assert!(d.join(MARKER).is_file(), "no marker in {}", d.display());
         let mut n: Vec<_> = std::fs::read_dir(d)
             .unwrap()
             .map(|e| e.unwrap().file_name())
+            .filter(|n| n != MARKER)
             .collect();
         n.sort();
         n
