@@ -7,7 +7,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 /// Sizing of the electric machine and battery of P2 hybrid electric vehicles.
 ///
 /// Exit codes: 0 success; 2 invalid input (a spec, cycle, flag or out dir that cannot be used;
-/// the message names the file, line and field); 3 infeasible (the powertrain cannot follow the
+/// the message names the file, line and field) or a stdout that cannot be written; 3 infeasible (the powertrain cannot follow the
 /// cycle, no equivalence factor sustains charge, or a sizing target cannot be reached).
 /// Results go to the out dir and a short summary to stdout; progress and diagnostics to stderr.
 #[derive(Debug, Parser)]
@@ -43,10 +43,12 @@ pub struct CommonArgs {
     /// `time_s` and `speed_kmh` or `speed_m_s` columns (and optionally `phase`).
     #[arg(long, value_name = "NAME|PATH", default_value = "wltc_class3b")]
     pub cycle: String,
-    /// Out dir for the report [default: hevsize-out/<vehicle stem>/<command>/].
+    /// Out dir for the report: a new or empty directory, or an earlier hevsize report, which is
+    /// replaced whole [default: hevsize-out/<vehicle stem>/<command>/].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Print the summary as JSON on stdout instead of the text summary.
+    /// Print the summary as JSON on stdout instead of the text summary; on an error, a JSON
+    /// error object (kind, message, file, line, field, exit_code).
     #[arg(long)]
     pub json: bool,
     /// No progress on stderr.

@@ -124,6 +124,7 @@ fn the_working_directory_is_refused_and_kept() {
         let o = run(simulate("ice-only", Path::new(out)).current_dir(&work));
         assert_eq!(o.status.code(), Some(EXIT_INVALID), "{out}: {}", stderr(&o));
         assert!(stderr(&o).contains(out), "{out}: {}", stderr(&o));
+        assert!(stderr(&o).contains("working directory"), "{}", stderr(&o));
         assert_eq!(names(&work).len(), files.len(), "{out}");
         assert_eq!(names(dir.path()), ["work"], "{out}");
     }
@@ -156,7 +157,7 @@ fn a_user_directory_named_like_a_leftover_is_kept() {
     let out = dir.path().join("out");
     assert_success(&run(&mut simulate("ice-only", &out)), "first");
     // the backup name of versions before the marker, and one of today's staging names, for a
-    // pid that no process has (the last possible)
+    // pid no process can have (Linux pids are below pid_max, at most 2^22)
     let legacy = dir.path().join(".out.partial-4194304.old");
     let today = dir.path().join(".out.partial-4194304-0");
     for d in [&legacy, &today] {
