@@ -211,7 +211,7 @@ impl OutDir {
     /// Swaps the staging directory with the out dir; returns where the earlier one now is.
     fn swap(&self) -> io::Result<PathBuf> {
         #[cfg(target_os = "linux")]
-        if std::env::var_os(TEST_SWAP_BY_RENAMES).is_none() {
+        if std::env::var_os(TEST_SWAP_BY_RENAMES).is_none_or(|v| v != "1") {
             match linux::rename(&self.staging, &self.target, libc::RENAME_EXCHANGE) {
                 Ok(()) => return Ok(self.staging.clone()),
                 // The file system cannot exchange: fall back to two renames.
@@ -327,12 +327,34 @@ fn classify(dir: &Path) -> Result<Existing, String> {
     if !meta.is_dir() {
         return Err("it exists and is not a directory".into());
     }
-    if has_marker(dir) {
+    // One listing sees one directory whole, and a report holds the marker from its staging on,
+    // so a listing without the marker is not a report, whatever concurrent runs do meanwhile.
+    let entries = match fs::read_dir(dir) {
+        Ok(entries) => entries,
+        // moved away by a concurrent run since
+        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Existing::Absent),
+        Err(e) => return Err(format!("cannot list it: {e}")),
+    };
+    let (mut empty, mut listed_marker) = (true, false);
+    for entry in entries {
+        let entry = entry.map_err(|e| format!("cannot list it: {e}"))?;
+        empty = false;
+        if entry.file_name() == MARKER {
+            listed_marker = true;
+            break;
+        }
+    }
+    if empty {
+        return Ok(Existing::Empty);
+    }
+    if listed_marker && has_marker(dir) {
         return Ok(Existing::Report);
     }
-    let mut entries = fs::read_dir(dir).map_err(|e| format!("cannot list it: {e}"))?;
-    if entries.next().is_none() {
-        return Ok(Existing::Empty);
+    if listed_marker && fs::symlink_metadata(dir.join(MARKER)).is_err() {
+        // The report was moved away by a concurrent run between the listing and the look at its
+        // marker: what is at the place now is looked at again by whoever acts on it, since
+        // every move onto an absent out dir refuses to replace anything.
+        return Ok(Existing::Absent);
     }
     Err(format!(
         "it holds files but no {MARKER} marker, so it is not a report hevsize wrote, and hevsize \

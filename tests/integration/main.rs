@@ -2,6 +2,7 @@
 
 mod bad_input;
 mod capacity;
+#[cfg(target_os = "linux")]
 mod out_dir;
 mod power;
 mod properties;

@@ -301,7 +301,7 @@ fn a_read_only_parent_is_named_in_the_error() {
 #[test]
 fn eight_concurrent_runs_into_one_out_dir_all_succeed() {
     for by_renames in [false, true] {
-        for trial in 0..4 {
+        for trial in 0..10 {
             let dir = tempfile::tempdir().unwrap();
             let out = dir.path().join("same");
             let runs: Vec<_> = (0..8)
