@@ -28,10 +28,11 @@ use std::sync::atomic::{AtomicU64, Ordering};
 /// The file that marks a directory as a report hevsize wrote.
 pub const MARKER: &str = ".hevsize-report";
 
-/// The marker's first line; a directory is a report only if its marker starts with it.
+/// What every marker starts with, before what wrote it.
 const MARKER_HEADER: &str = "# hevsize report: written by hevsize; a later run into this \
 directory replaces it whole.\n# hevsize replaces or deletes a directory only if it holds this \
 file.\n";
+/// A directory is a report only if its marker starts with this.
 const MARKER_MAGIC: &[u8] = b"# hevsize report:";
 
 /// Test hook: `HEVSIZE_TEST_ABORT_AFTER=<step>` aborts the process right after that step of a
