@@ -9,7 +9,8 @@ pub mod validate;
 use std::path::{Path, PathBuf};
 
 use hevsize::cycle::{Cycle, CycleError};
-use hevsize::report::{OutDir, ReportError};
+use hevsize::report::finite::NonFinite;
+use hevsize::report::{OutDir, ReportError, WriteError};
 use hevsize::sim::TraceMiss;
 use hevsize::spec::SpecError;
 use hevsize::vehicle::Vehicle;
@@ -32,9 +33,21 @@ pub enum Failure {
     Miss(#[from] TraceMiss),
     #[error("{0}")]
     Infeasible(String),
+    /// A report file would hold a NaN or an infinity: a bug, named with its quantity.
+    #[error("a report would hold a non-finite number, which is a bug of hevsize: {0}")]
+    NonFinite(#[from] NonFinite),
     /// The summary could not be written to stdout (a full device; a closed pipe is no failure).
     #[error("cannot write the summary to stdout: {0}")]
     Output(std::io::Error),
+}
+
+impl From<WriteError> for Failure {
+    fn from(e: WriteError) -> Self {
+        match e {
+            WriteError::Io(e) => Failure::Report(e),
+            WriteError::NonFinite(e) => Failure::NonFinite(e),
+        }
+    }
 }
 
 impl From<TuneError> for Failure {
@@ -54,7 +67,7 @@ impl Failure {
             | Failure::Usage(_)
             | Failure::Report(_)
             | Failure::Output(_) => 2,
-            Failure::Miss(_) | Failure::Infeasible(_) => 3,
+            Failure::Miss(_) | Failure::Infeasible(_) | Failure::NonFinite(_) => 3,
         }
     }
 
@@ -74,6 +87,12 @@ impl Failure {
             Failure::Miss(_) => ("trace_miss", None, None, None),
             Failure::Infeasible(_) => ("infeasible", None, None, None),
             Failure::Output(_) => ("output", None, None, None),
+            Failure::NonFinite(e) => (
+                "non_finite",
+                Some(e.file.clone()),
+                None,
+                Some(e.quantity.clone()),
+            ),
         };
         error_json(kind, &self.to_string(), file, line, field, self.exit_code())
     }

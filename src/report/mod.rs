@@ -2,12 +2,13 @@
 //! ([`out_dir`]: written aside, swapped into place whole, never a directory hevsize did not
 //! write).
 
+pub mod finite;
 pub mod out_dir;
 pub mod plot;
 pub mod summary;
 pub mod trace;
 
-pub use out_dir::{Committed, MARKER, OutDir, ReportError};
+pub use out_dir::{Committed, MARKER, OutDir, ReportError, WriteError};
 
 /// FNV-1a, 64 bit: a stable fingerprint of an input file for the summaries.
 pub fn fingerprint(bytes: &[u8]) -> String {

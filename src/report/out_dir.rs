@@ -55,6 +55,16 @@ pub struct ReportError {
     pub message: String,
 }
 
+/// Why one file of a report was not written.
+#[derive(Debug, thiserror::Error)]
+pub enum WriteError {
+    #[error(transparent)]
+    Io(#[from] ReportError),
+    /// A NaN or infinity in the file: a bug of the tool, never a result.
+    #[error("a report would hold a non-finite number (a bug of hevsize; please report it): {0}")]
+    NonFinite(#[from] super::finite::NonFinite),
+}
+
 /// A report in place: its files, and notes for the user (leftovers of interrupted runs restored
 /// or removed, an earlier report that could not be removed).
 #[derive(Debug)]
@@ -146,9 +156,12 @@ impl OutDir {
         }
     }
 
-    /// Writes one file of the report.
-    pub fn write(&mut self, name: &str, contents: &[u8]) -> Result<(), ReportError> {
+    /// Writes one file of the report, refusing one that holds a NaN or an infinity.
+    pub fn write(&mut self, name: &str, contents: &[u8]) -> Result<(), WriteError> {
         debug_assert_ne!(name, MARKER, "the marker is written by create");
+        if let Some(bad) = super::finite::first_non_finite(name, contents) {
+            return Err(bad.into());
+        }
         fs::write(self.staging.join(name), contents)
             .map_err(|e| self.error(format!("{name}: {e}")))?;
         self.files.push(name.to_string());
@@ -620,6 +633,25 @@ mod tests {
         let mut out = OutDir::create(target, PROVENANCE).unwrap();
         out.write("a.txt", text.as_bytes()).unwrap();
         out.commit().unwrap()
+    }
+
+    #[test]
+    fn a_file_with_a_non_finite_number_is_refused_and_the_earlier_report_kept() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("out");
+        report(&target, "first");
+        let mut out = OutDir::create(&target, PROVENANCE).unwrap();
+        out.write("trace.csv", b"time_s,soc\n1,0.5\n").unwrap();
+        let Err(WriteError::NonFinite(bad)) =
+            out.write("summary.toml", b"[wltp]\nco2_g_km = nan\n")
+        else {
+            panic!("a NaN in a summary is refused");
+        };
+        assert_eq!(bad.file, "summary.toml");
+        assert_eq!(bad.quantity, "wltp.co2_g_km");
+        drop(out);
+        assert_eq!(fs::read_to_string(target.join("a.txt")).unwrap(), "first");
+        assert_eq!(names(dir.path()), vec!["out".to_string()]);
     }
 
     /// A pid that no process has: that of a child that has exited.

@@ -1,0 +1,151 @@
+//! The last check of every report file: no NaN or infinity in it. A non-finite number in a
+//! report is a bug of the tool (a quantity divided by zero, a map read outside its range), never
+//! a result; it is named, with the file and where in it, so that the run can fail instead.
+
+/// Where a report file holds a non-finite number.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{file}: {quantity} is {value}, not a finite number")]
+pub struct NonFinite {
+    pub file: String,
+    /// The quantity: a dotted TOML key, a CSV column and row, or an SVG attribute.
+    pub quantity: String,
+    pub value: String,
+}
+
+/// The first non-finite number in a report file, by its extension (`.toml`, `.csv`, `.svg`;
+/// other files are not looked into).
+pub fn first_non_finite(file: &str, contents: &[u8]) -> Option<NonFinite> {
+    let text = String::from_utf8_lossy(contents);
+    let found = |quantity: String, value: &str| NonFinite {
+        file: file.to_string(),
+        quantity,
+        value: value.to_string(),
+    };
+    let (quantity, value) = match file.rsplit('.').next() {
+        Some("toml") => in_toml(&text)?,
+        Some("csv") => in_csv(&text)?,
+        Some("svg") => in_svg(&text)?,
+        _ => return None,
+    };
+    Some(found(quantity, &value))
+}
+
+/// Whether a text is a number that is not finite (`NaN`, `inf`, `-inf`, as Rust and TOML write
+/// them).
+fn is_non_finite(token: &str) -> bool {
+    token.trim().parse::<f64>().is_ok_and(|v| !v.is_finite())
+}
+
+fn in_toml(text: &str) -> Option<(String, String)> {
+    fn walk(path: &str, value: &toml::Value) -> Option<(String, String)> {
+        match value {
+            toml::Value::Float(f) if !f.is_finite() => Some((path.to_string(), f.to_string())),
+            toml::Value::Table(t) => t.iter().find_map(|(k, v)| {
+                let p = if path.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{path}.{k}")
+                };
+                walk(&p, v)
+            }),
+            toml::Value::Array(a) => a
+                .iter()
+                .enumerate()
+                .find_map(|(i, v)| walk(&format!("{path}[{i}]"), v)),
+            _ => None,
+        }
+    }
+    let table: toml::Table = text.parse().ok()?;
+    walk("", &toml::Value::Table(table))
+}
+
+fn in_csv(text: &str) -> Option<(String, String)> {
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next()?.split(',').collect();
+    lines.enumerate().find_map(|(row, line)| {
+        line.split(',').enumerate().find_map(|(col, field)| {
+            is_non_finite(field).then(|| {
+                let column = header.get(col).copied().unwrap_or("?");
+                (
+                    format!("column `{column}` in data row {}", row + 1),
+                    field.trim().to_string(),
+                )
+            })
+        })
+    })
+}
+
+fn in_svg(text: &str) -> Option<(String, String)> {
+    // Attribute values: `name="v1 v2,v3"`.
+    let mut rest = text;
+    while let Some(eq) = rest.find("=\"") {
+        let name = rest[..eq]
+            .rsplit(|c: char| c.is_whitespace() || c == '<')
+            .next()
+            .unwrap_or("?");
+        let value_start = eq + 2;
+        let Some(len) = rest[value_start..].find('"') else {
+            break;
+        };
+        let value = &rest[value_start..value_start + len];
+        if let Some(token) = value
+            .split(|c: char| c.is_whitespace() || c == ',')
+            .find(|t| is_non_finite(t))
+        {
+            return Some((format!("attribute `{name}`"), token.to_string()));
+        }
+        rest = &rest[value_start + len + 1..];
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finite_reports_pass() {
+        assert_eq!(
+            first_non_finite("summary.toml", b"a = 1.5\n[b]\nc = [1, 2.0]\n"),
+            None
+        );
+        assert_eq!(
+            first_non_finite("t.csv", b"x,name\n1.0,inflow\n-2,nano\n"),
+            None
+        );
+        assert_eq!(
+            first_non_finite("f.svg", br#"<svg><text x="1.5">inf</text></svg>"#),
+            None
+        );
+        assert_eq!(first_non_finite("notes.txt", b"NaN"), None);
+    }
+
+    #[test]
+    fn toml_names_the_dotted_key() {
+        let e = first_non_finite("summary.toml", b"a = 1\n[wltp]\nco2_g_km = nan\n").unwrap();
+        assert_eq!(e.quantity, "wltp.co2_g_km");
+        assert_eq!(e.value, "NaN");
+        let e = first_non_finite("s.toml", b"[[sweep]]\nr = 1\n[[sweep]]\nr = -inf\n").unwrap();
+        assert_eq!(e.quantity, "sweep[1].r");
+        assert_eq!(
+            e.to_string(),
+            "s.toml: sweep[1].r is -inf, not a finite number"
+        );
+    }
+
+    #[test]
+    fn csv_names_the_column_and_row() {
+        let e = first_non_finite("trace.csv", b"time_s,soc\n1,0.5\n2,NaN\n").unwrap();
+        assert_eq!(e.quantity, "column `soc` in data row 2");
+        let e = first_non_finite("trace.csv", b"time_s,soc\n1,inf\n").unwrap();
+        assert_eq!(e.value, "inf");
+    }
+
+    #[test]
+    fn svg_names_the_attribute() {
+        let e = first_non_finite("f.svg", br#"<svg><circle cx="3" cy="NaN"/></svg>"#).unwrap();
+        assert_eq!(e.quantity, "attribute `cy`");
+        let e = first_non_finite("f.svg", br#"<polyline points="1,2 inf,3"/>"#).unwrap();
+        assert_eq!(e.quantity, "attribute `points`");
+    }
+}
