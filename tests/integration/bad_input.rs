@@ -372,7 +372,7 @@ fn efficiency_above_one() {
             "0.975, 0.975, 0.985, 0.975",
             "0.975, 0.975, 1.05, 0.975",
             "transmission.gear_efficiencies[5]",
-            "1.05 is out of range: must be in (0, 1]",
+            "1.05 is out of range: must be in [0.5, 1]",
         )
         .at(At::InReplacement("1.05")),
     );
@@ -384,7 +384,7 @@ fn efficiency_of_zero() {
         "final_drive_efficiency = 0.98",
         "final_drive_efficiency = 0.0",
         "transmission.final_drive_efficiency",
-        "must be in (0, 1]",
+        "0 is out of range: must be in [0.5, 1]",
     ));
 }
 
@@ -476,7 +476,7 @@ fn one_torque_grid_point() {
         "torque_grid_points = 41",
         "torque_grid_points = 1",
         "ecms.torque_grid_points",
-        "from 3 to 2001",
+        "1 is out of range: must be a whole number in [3, 2001]",
     ));
 }
 
@@ -783,7 +783,7 @@ fn zero_cell_capacity() {
         "capacity_ah = 5.0",
         "capacity_ah = 0.0",
         "battery.cell.capacity_ah",
-        "0 is out of range: must be > 0",
+        "0 is out of range: must be in [0.1, 2000]",
     ));
 }
 
@@ -794,7 +794,7 @@ fn zero_pack_capacity() {
             "pack_capacity_kwh = 25.0",
             "pack_capacity_kwh = 0.0",
             "battery.pack_capacity_kwh",
-            "0 is out of range: must be > 0",
+            "0 is out of range: must be in [0.05, 2000]",
         )
         .phev(),
     );
@@ -850,7 +850,7 @@ fn positive_motoring_torque() {
             "torque_nm = [-20.5,",
             "torque_nm = [20.5,",
             "engine.motoring.torque_nm[0]",
-            "20.5 is out of range: must be < 0 (a drag torque)",
+            "20.5 is out of range: must be in [-2000, 0) (a drag torque",
         )
         .at(At::InReplacement("20.5")),
     );
@@ -963,23 +963,6 @@ fn fuel_map_torque_axis_not_increasing() {
             "must be strictly increasing",
         )
         .at(At::InReplacement("150.0")),
-    );
-}
-
-#[test]
-fn fuel_map_csv_ragged_row() {
-    // The spec names the CSV at its `csv` line; the message names the CSV's own line.
-    let csv =
-        "# a comment\nspeed_rpm,10,150,300\n1250,0.3,1.5,2.8\n2500,0.6,3.0\n4250.4,1.2,5.0,9.0\n";
-    spec_case_with_files(
-        SpecCase::new(
-            FUEL_MAP_CSV_LINE,
-            "csv = \"ragged.csv\"",
-            "engine.fuel_map.csv",
-            "ragged.csv:4: 2 values for 3 torques in the header",
-        )
-        .at(At::InReplacement("\"ragged.csv\"")),
-        &[("ragged.csv", csv)],
     );
 }
 
@@ -1239,10 +1222,10 @@ fn negative_co2_target() {
 
 #[test]
 fn discharge_limit_below_the_auxiliary_draw() {
-    // 0.001 C of 50 Ah is 0.05 A: not even the auxiliaries can be carried.
+    // 0.1 C of 50 Ah is 5 A, about 200 W: not even the auxiliaries can be carried.
     spec_case(SpecCase::new(
         "max_discharge_c_rate = 15.0",
-        "max_discharge_c_rate = 0.001",
+        "max_discharge_c_rate = 0.1",
         "battery.max_discharge_c_rate",
         "the auxiliaries and the idling EM draw",
     ));

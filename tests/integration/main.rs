@@ -2,10 +2,12 @@
 
 mod bad_input;
 mod capacity;
+mod fuel_map_csv;
 mod power;
 mod properties;
 mod scale;
 mod simulate;
+mod spec_mutations;
 
 /// Asserts that two report directories hold the same `files` files, byte for byte.
 pub fn assert_same_reports(a: &std::path::Path, b: &std::path::Path, files: usize) {
@@ -58,4 +60,27 @@ pub fn run_report(
         .unwrap()
         .parse()
         .unwrap()
+}
+
+/// The non-finite floats of a parsed report, each as `path = value`.
+pub fn non_finite_floats(report: &toml::Table) -> Vec<String> {
+    fn walk(value: &toml::Value, path: &str, out: &mut Vec<String>) {
+        match value {
+            toml::Value::Float(f) if !f.is_finite() => out.push(format!("{path} = {f}")),
+            toml::Value::Array(a) => {
+                for (i, v) in a.iter().enumerate() {
+                    walk(v, &format!("{path}[{i}]"), out);
+                }
+            }
+            toml::Value::Table(t) => {
+                for (k, v) in t {
+                    walk(v, &format!("{path}.{k}"), out);
+                }
+            }
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    walk(&toml::Value::Table(report.clone()), "", &mut out);
+    out
 }
