@@ -1543,3 +1543,54 @@ fn check_battery_can_drive_motor(c: &Ctx, v: &Vehicle) -> Result<(), SpecError> 
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_show_as_written_unless_huge_or_tiny() {
+        assert_eq!(show(1500.2), "1500.2");
+        assert_eq!(show(-0.013), "-0.013");
+        assert_eq!(show(0.0), "0");
+        assert_eq!(show(999_999.0), "999999");
+        assert_eq!(show(1e6), "1e6");
+        assert_eq!(show(1e308), "1e308");
+        assert_eq!(show(-1e308), "-1e308");
+        assert_eq!(show(1e-308), "1e-308");
+        assert_eq!(show(9_223_372_036_854_775_807.0), "9.223372036854776e18");
+        assert_eq!(show(f64::NAN), "NaN");
+        assert_eq!(show(f64::INFINITY), "inf");
+    }
+
+    #[test]
+    fn parser_messages_lose_their_309_digits() {
+        let digits = format!("1{}.0", "0".repeat(308));
+        let message = format!("invalid type: floating point `{digits}`, expected u32");
+        assert_eq!(
+            shorten_numbers(&message),
+            "invalid type: floating point `1e308`, expected u32"
+        );
+        // 20 characters or fewer stay as written, and so do the words around them.
+        let short = "integer `18446744073709551616` as i128, expected f64 at 12.5";
+        assert_eq!(shorten_numbers(short), short);
+    }
+
+    #[test]
+    fn ranges_hold_their_ends_as_marked_and_never_nan() {
+        let closed = Bounds::closed(0.5, 1.0, "why");
+        assert!(closed.contains(0.5) && closed.contains(1.0) && !closed.contains(0.49));
+        let below = Bounds::below(-2.0, 0.0, "why");
+        assert!(below.contains(-2.0) && !below.contains(0.0));
+        let above = Bounds::above(0.0, 5.0, "why");
+        assert!(!above.contains(0.0) && above.contains(1e-308) && above.contains(5.0));
+        for b in [closed, below, above] {
+            assert!(!b.contains(f64::NAN) && !b.contains(f64::INFINITY));
+        }
+        assert_eq!(below.to_string(), "in [-2, 0) (why)");
+        assert_eq!(
+            out_of_range(1e308, Bounds::closed(1.0, 20_000.0, "r")).as_deref(),
+            Some("1e308 is out of range: must be in [1, 20000] (r)")
+        );
+    }
+}

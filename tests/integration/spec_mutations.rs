@@ -1,7 +1,8 @@
-//! The spec mutation catalogue (issue 8, item 7): every number of both shipped specs, found by
-//! walking their TOML, set in turn to each of a set of hostile values. Each mutation must be
-//! either refused at its own field and line with the valid range, or accepted, and then an
-//! ICE-only and an ECMS run exit 0 or 3 with no NaN or inf in what they write.
+//! The spec mutation catalogue (issue 8, item 7): every number of both shipped specs (and of the
+//! mild hybrid with an inline fuel map), found by walking their TOML, set in turn to each of a
+//! set of hostile values. Each mutation must be either refused at its own field and line with
+//! the valid range, or accepted, and then an ICE-only and an ECMS run exit 0 or 3 with no NaN or
+//! inf in what they write.
 //!
 //! The library checks every mutation (fast); the binary checks every accepted one by simulating
 //! it and a sample of the refused ones by `validate` (exit 2, file, line and field on stderr).
@@ -29,6 +30,14 @@ const HOSTILE: [&str; 10] = [
 
 /// The shipped specs the catalogue mutates.
 const BASES: [&str; 2] = ["p2_phev", "p2_mhev"];
+
+/// The name of a third base: the mild hybrid with a small inline fuel map instead of its CSV,
+/// so that the map's axes and flows are TOML fields too.
+const INLINE_MAP: &str = "p2_mhev with an inline map";
+
+/// The shipped fuel map line and the inline map that replaces it (over the shipped map's ranges).
+const CSV_LINE: &str = "csv = \"data/engine_om611_fuel_gps.csv\"";
+const SMALL_INLINE_MAP: &str = "speed_rpm = [1250.0, 2500.0, 4250.4]\ntorque_nm = [10.0, 150.0, 300.0]\nfuel_g_s = [[0.30, 1.50, 2.80], [0.60, 3.00, 5.60], [1.20, 5.00, 9.00]]";
 
 /// Fields that one of the shipped specs leaves out: each base must hold the others.
 const OPTIONAL_ABSENT: [(&str, &[&str]); 2] = [
@@ -99,6 +108,17 @@ fn line_at(text: &str, offset: usize) -> usize {
     text[..offset].matches('\n').count() + 1
 }
 
+/// The text of a base of the catalogue.
+fn base_text(base: &str) -> String {
+    if base == INLINE_MAP {
+        let mhev = fs::read_to_string(shipped_path("p2_mhev")).unwrap();
+        assert_eq!(mhev.matches(CSV_LINE).count(), 1);
+        mhev.replace(CSV_LINE, SMALL_INLINE_MAP)
+    } else {
+        fs::read_to_string(shipped_path(base)).unwrap()
+    }
+}
+
 /// One mutation of a shipped spec.
 struct Mutation {
     base: &'static str,
@@ -119,8 +139,8 @@ impl Mutation {
 
 fn catalogue() -> Vec<Mutation> {
     let mut all = Vec::new();
-    for base in BASES {
-        let text = fs::read_to_string(shipped_path(base)).unwrap();
+    for base in [BASES[0], BASES[1], INLINE_MAP] {
+        let text = base_text(base);
         for number in numbers(&text) {
             for value in HOSTILE {
                 let mut mutated = text.clone();
@@ -159,8 +179,14 @@ fn hevsize() -> Command {
     Command::cargo_bin("hevsize").expect("the hevsize binary is built")
 }
 
-/// Simulates an accepted mutation with each energy manager; returns what went wrong.
-fn simulate_accepted(dir: &Path, m: &Mutation, n: usize) -> Vec<String> {
+/// Simulates an accepted mutation with each energy manager; returns what went wrong and counts
+/// the exit codes (0 and 3 for each manager).
+fn simulate_accepted(
+    dir: &Path,
+    m: &Mutation,
+    n: usize,
+    exits: &mut std::collections::BTreeMap<String, usize>,
+) -> Vec<String> {
     let spec = dir.join(format!("accepted-{n}.toml"));
     fs::write(&spec, &m.text).unwrap();
     let mut problems = Vec::new();
@@ -176,6 +202,7 @@ fn simulate_accepted(dir: &Path, m: &Mutation, n: usize) -> Vec<String> {
             .unwrap();
         let code = output.status.code();
         let stderr = String::from_utf8_lossy(&output.stderr);
+        *exits.entry(format!("{ems} exit {code:?}")).or_default() += 1;
         match code {
             Some(0) => {
                 let summary = fs::read_to_string(out.join("summary.toml")).unwrap();
@@ -235,6 +262,14 @@ fn the_walk_finds_every_number_of_the_shipped_specs() {
     let common = 1 + 7 + 18 + 3 + 1 + 3 + 26 + 10 + 3 + 4 + 4 + 6 + 3 + 4;
     // PHEV: battery 2 + 6, hysteresis 7; MHEV: battery 2 + 6, ecms s and the electric speed.
     assert_eq!(counts, [common + 8 + 7, common + 8 + 2]);
+    // The inline map: 3 speeds, 3 torques and 9 flows, named down to the flow.
+    let inline = numbers(&base_text(INLINE_MAP));
+    assert_eq!(inline.len(), counts[1] + 15);
+    assert!(
+        inline
+            .iter()
+            .any(|n| n.path == "engine.fuel_map.fuel_g_s[2][1]")
+    );
     for (base, absent) in OPTIONAL_ABSENT {
         let paths: Vec<String> = numbers(&fs::read_to_string(shipped_path(base)).unwrap())
             .into_iter()
@@ -262,9 +297,10 @@ fn every_hostile_number_is_refused_at_its_field_or_runs_clean() {
     let mut problems = Vec::new();
     let mut accepted = Vec::new();
     let mut refused = 0;
+    let mut sampled = 0;
     for (k, m) in all.iter().enumerate() {
         // The library reads the fuel map beside the shipped spec; the text is the mutation.
-        match hevsize::spec::parse(&shipped_path(m.base), &m.text) {
+        match hevsize::spec::parse(&shipped_path("p2_mhev"), &m.text) {
             Ok(_) => accepted.push(m),
             Err(e) => {
                 refused += 1;
@@ -288,21 +324,22 @@ fn every_hostile_number_is_refused_at_its_field_or_runs_clean() {
                     ));
                 }
                 // One hostile value per field, in turn, through the binary.
-                if k % (HOSTILE.len() + 1) == 0
-                    && let Some(p) = validate_refused(dir.path(), m)
-                {
-                    problems.push(p);
+                if k % (HOSTILE.len() + 1) == 0 {
+                    sampled += 1;
+                    problems.extend(validate_refused(dir.path(), m));
                 }
             }
         }
     }
+    let mut exits = std::collections::BTreeMap::new();
     for (n, m) in accepted.iter().enumerate() {
-        problems.extend(simulate_accepted(dir.path(), m, n));
+        problems.extend(simulate_accepted(dir.path(), m, n, &mut exits));
     }
     eprintln!(
-        "spec mutation catalogue: {} mutations, {} refused, {} accepted: {:?}",
+        "spec mutation catalogue: {} mutations, {} refused ({} also by the binary), {} accepted, runs {exits:?}: {:?}",
         all.len(),
         refused,
+        sampled,
         accepted.len(),
         accepted.iter().map(|m| m.describe()).collect::<Vec<_>>()
     );
