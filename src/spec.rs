@@ -1032,11 +1032,12 @@ struct MapInput {
 enum MapSource {
     /// In the spec, under `engine.fuel_map`.
     Inline,
-    /// In a CSV file: its text and the byte ranges of the header's torques and of each row's
-    /// cells (its speed first).
+    /// In a CSV file: its text and the byte ranges of the header line, of the header's torques
+    /// and of each row's cells (its speed first).
     Csv {
         path: PathBuf,
         text: String,
+        header_line: Range<usize>,
         header: Vec<Range<usize>>,
         rows: Vec<Vec<Range<usize>>>,
     },
@@ -1071,11 +1072,12 @@ impl MapInput {
             MapSource::Csv {
                 path,
                 text,
+                header_line,
                 header,
                 rows,
             } => {
                 let cell = |i: usize, j: usize| rows.get(i).and_then(|r| r.get(j)).cloned();
-                let header_line = header.first().map(|h| h.start..h.start);
+                let header_line = Some(header_line.clone());
                 let (span, what) = match part {
                     MapPart::SpeedAxis(Some(i)) => (cell(i, 0), "speed_rpm".to_string()),
                     MapPart::SpeedAxis(None) => (header_line, "speed_rpm".to_string()),
@@ -1260,6 +1262,7 @@ fn read_fuel_map_csv(c: &Ctx, name: &str) -> Result<MapInput, SpecError> {
         torque_nm,
         rows,
         source: MapSource::Csv {
+            header_line: header_line.clone(),
             header: header[1..].to_vec(),
             rows: spans,
             path,

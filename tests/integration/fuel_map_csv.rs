@@ -180,6 +180,30 @@ fn a_ragged_row_names_the_csv_line() {
 }
 
 #[test]
+fn a_map_of_one_speed_names_the_header_line() {
+    let (dir, spec) = spec_with_map("# one speed only\nspeed_rpm,10,150\n1250,0.3,1.5\n");
+    refused(
+        dir.path(),
+        &spec,
+        "map.csv:2:1",
+        "engine.fuel_map.csv",
+        &["speed_rpm: axis needs at least 2 points, found 1"],
+    );
+}
+
+#[test]
+fn a_map_without_torques_names_the_header_line() {
+    let (dir, spec) = spec_with_map("speed_rpm\n1250\n2500\n");
+    refused(
+        dir.path(),
+        &spec,
+        "map.csv:1:1",
+        "engine.fuel_map.csv",
+        &["torque_nm in the header: axis needs at least 2 points, found 0"],
+    );
+}
+
+#[test]
 fn a_byte_order_mark_is_accepted_and_changes_nothing() {
     let shipped_csv =
         fs::read_to_string(manifest_dir().join("vehicles/data/engine_om611_fuel_gps.csv")).unwrap();
