@@ -17,7 +17,7 @@ use crate::powertrain::RPM_TO_RAD_S;
 use crate::powertrain::battery::{Battery, Cell};
 use crate::powertrain::engine::{Engine, Fuel};
 use crate::powertrain::motor::{LossModel, Motor};
-use crate::powertrain::road::Body;
+use crate::powertrain::road::{Body, RoadLoad};
 use crate::powertrain::transmission::{ShiftRule, Transmission};
 use crate::table::{Table1, Table2, TableError};
 use crate::vehicle::{Auxiliary, EcmsSettings, ElectricDrive, Vehicle};
@@ -83,12 +83,23 @@ struct SpecFile {
 #[serde(deny_unknown_fields)]
 struct BodySpec {
     mass_kg: f64,
-    drag_coefficient: f64,
-    frontal_area_m2: f64,
-    rolling_resistance: f64,
+    drag_coefficient: Option<f64>,
+    frontal_area_m2: Option<f64>,
+    rolling_resistance: Option<f64>,
     wheel_radius_m: f64,
     rotating_inertia_kg_m2: f64,
-    air_density_kg_m3: f64,
+    air_density_kg_m3: Option<f64>,
+    road_load: Option<RoadLoadSpec>,
+}
+
+/// `[body.road_load]`: coast-down coefficients instead of c_d, A and k_r.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RoadLoadSpec {
+    f0_n: f64,
+    f1_n_per_kmh: f64,
+    f2_n_per_kmh2: f64,
+    test_mass_kg: f64,
 }
 
 #[derive(Debug, Deserialize)]
@@ -477,21 +488,15 @@ const BODY_LIMITS: [(&str, f64); 5] = [
     ("air_density_kg_m3", 2.0),
 ];
 
+fn body_limit(name: &str) -> f64 {
+    BODY_LIMITS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map_or(f64::MAX, |(_, m)| *m)
+}
+
 fn build_body(c: &Ctx, b: &BodySpec) -> Result<Body, SpecError> {
-    let limit = |name: &str| {
-        BODY_LIMITS
-            .iter()
-            .find(|(n, _)| *n == name)
-            .map_or(f64::MAX, |(_, m)| *m)
-    };
-    let within = |name: &str, v: f64| c.within(&format!("body.{name}"), v, limit(name));
-    let rolling = b.rolling_resistance;
-    c.check(
-        (0.0..=0.1).contains(&rolling),
-        "body.rolling_resistance",
-        rolling,
-        ">= 0 and <= 0.1",
-    )?;
+    let within = |name: &str, v: f64| c.within(&format!("body.{name}"), v, body_limit(name));
     let inertia = b.rotating_inertia_kg_m2;
     c.check(
         (0.0..=1e4).contains(&inertia),
@@ -499,15 +504,112 @@ fn build_body(c: &Ctx, b: &BodySpec) -> Result<Body, SpecError> {
         inertia,
         ">= 0 and <= 10000",
     )?;
+    let mass_kg = within("mass_kg", b.mass_kg)?;
     Ok(Body {
-        mass_kg: within("mass_kg", b.mass_kg)?,
-        drag_coefficient: within("drag_coefficient", b.drag_coefficient)?,
-        frontal_area_m2: within("frontal_area_m2", b.frontal_area_m2)?,
-        rolling_resistance: rolling,
+        mass_kg,
+        road_load: build_road_load(c, b, mass_kg)?,
         wheel_radius_m: within("wheel_radius_m", b.wheel_radius_m)?,
         rotating_inertia_kg_m2: inertia,
-        air_density_kg_m3: within("air_density_kg_m3", b.air_density_kg_m3)?,
     })
+}
+
+/// The body's road load from exactly one of its two forms: c_d, A and k_r (with the air
+/// density), or the `[body.road_load]` coefficients.
+fn build_road_load(c: &Ctx, b: &BodySpec, mass_kg: f64) -> Result<RoadLoad, SpecError> {
+    const FORMS: &str = "give exactly one road-load form: either `drag_coefficient`, `frontal_area_m2` and `rolling_resistance` (with `air_density_kg_m3`), or a `[body.road_load]` table with `f0_n`, `f1_n_per_kmh`, `f2_n_per_kmh2` and `test_mass_kg`";
+    let physical = [
+        ("drag_coefficient", b.drag_coefficient),
+        ("frontal_area_m2", b.frontal_area_m2),
+        ("rolling_resistance", b.rolling_resistance),
+    ];
+    let given = physical.iter().find(|(_, v)| v.is_some());
+    match (&b.road_load, given) {
+        (Some(_), Some((name, _))) => Err(c.err(
+            "body.road_load",
+            format!("both forms are given (`body.{name}` and `[body.road_load]`): {FORMS}"),
+        )),
+        (None, None) => Err(c.err("body", format!("no road load: {FORMS}"))),
+        (Some(r), None) => {
+            if let Some(rho) = b.air_density_kg_m3 {
+                return Err(c.err(
+                    "body.air_density_kg_m3",
+                    format!("{rho} is not used with `[body.road_load]`: its f2_n_per_kmh2 holds the air density; remove it"),
+                ));
+            }
+            let f = |name: &str| format!("body.road_load.{name}");
+            let f2 = r.f2_n_per_kmh2;
+            c.check(
+                f2 > 0.0 && f2 <= 1.0,
+                &f("f2_n_per_kmh2"),
+                f2,
+                "> 0 and <= 1",
+            )?;
+            let f1 = r.f1_n_per_kmh;
+            c.check(
+                f1.abs() <= 100.0,
+                &f("f1_n_per_kmh"),
+                f1,
+                ">= -100 and <= 100",
+            )?;
+            let f0 = c.within(&f("f0_n"), r.f0_n, 1e5)?;
+            // A negative f1 must not make the road load negative at any speed: its minimum,
+            // at v = -f1 / 2 f2, is f0 - f1^2 / 4 f2.
+            c.check(
+                f0 - f1.min(0.0).powi(2) / (4.0 * f2) > 0.0,
+                &f("f1_n_per_kmh"),
+                f1,
+                &format!(
+                    "above -2 sqrt(f0 f2) = {:.4}, so that the road load stays positive",
+                    -2.0 * (f0 * f2).sqrt()
+                ),
+            )?;
+            Ok(RoadLoad {
+                f0_n: f0,
+                f1_n_per_kmh: f1,
+                f2_n_per_kmh2: f2,
+                test_mass_kg: c.within(
+                    &f("test_mass_kg"),
+                    r.test_mass_kg,
+                    body_limit("mass_kg"),
+                )?,
+            })
+        }
+        (None, Some(_)) => {
+            let mut values = [0.0; 3];
+            for (value, (name, v)) in values.iter_mut().zip(physical) {
+                *value =
+                    v.ok_or_else(|| c.err(&format!("body.{name}"), format!("missing: {FORMS}")))?;
+            }
+            let [drag, area, rolling] = values;
+            c.check(
+                (0.0..=0.1).contains(&rolling),
+                "body.rolling_resistance",
+                rolling,
+                ">= 0 and <= 0.1",
+            )?;
+            let rho = b.air_density_kg_m3.ok_or_else(|| {
+                c.err(
+                    "body.air_density_kg_m3",
+                    "missing: the drag_coefficient form needs the air density",
+                )
+            })?;
+            Ok(RoadLoad::from_drag_and_rolling(
+                mass_kg,
+                c.within(
+                    "body.drag_coefficient",
+                    drag,
+                    body_limit("drag_coefficient"),
+                )?,
+                c.within("body.frontal_area_m2", area, body_limit("frontal_area_m2"))?,
+                rolling,
+                c.within(
+                    "body.air_density_kg_m3",
+                    rho,
+                    body_limit("air_density_kg_m3"),
+                )?,
+            ))
+        }
+    }
 }
 
 fn build_transmission(

@@ -11,12 +11,23 @@ pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
     let (max_power_w, peak_engine) = e.rated_points();
     let max_power_kw = max_power_w / 1e3;
     outln!("{}: valid ({})", args.vehicle.display(), v.name);
+    let r = &v.body.road_load;
     outln!(
-        "  body       {:.0} kg, cd A {:.3} m2, k_r {}, wheel {} m",
+        "  body       {:.0} kg, wheel {} m, road load f0 {:.2} N, f1 {:.4} N/(km/h), f2 {:.5} N/(km/h)^2 at {:.0} kg",
         v.body.mass_kg,
-        v.body.drag_coefficient * v.body.frontal_area_m2,
-        v.body.rolling_resistance,
-        v.body.wheel_radius_m
+        v.body.wheel_radius_m,
+        r.f0_n,
+        r.f1_n_per_kmh,
+        r.f2_n_per_kmh2,
+        r.test_mass_kg
+    );
+    // The coefficients exactly (shortest round-trip decimals), to paste into a spec.
+    outln!(
+        "  [body.road_load] f0_n = {}, f1_n_per_kmh = {}, f2_n_per_kmh2 = {}, test_mass_kg = {}",
+        r.f0_n,
+        r.f1_n_per_kmh,
+        r.f2_n_per_kmh2,
+        r.test_mass_kg
     );
     outln!(
         "  gearbox    {} gears {:?}, final drive {}",

@@ -97,9 +97,10 @@ fn shipped_mild_hybrid_against_the_paper() {
     assert!((18.0..=30.0).contains(&p0), "P0 {p0} kW");
     assert!((1000.0..=2000.0).contains(&w0), "omega0 {w0} rpm");
     assert!(num(&s, "em.recovered_share_eq13") >= 0.9);
-    // Paper Figure 18: about 17 % saving; the band 12-22 %.
+    // Paper Figure 18: about 17 % saving; issue 9's band on the van body: at least 10 %
+    // (VALIDATION.md: the van's larger road load leaves less to recover per litre).
     let saving = num(&s, "chosen.fuel_saving");
-    assert!((0.12..=0.22).contains(&saving), "saving {saving}");
+    assert!((0.10..=0.22).contains(&saving), "saving {saving}");
     // Paper Figure 19: about 8 % peak to peak; the band 4-12 %.
     let swing = num(&s, "chosen.soc_peak_to_peak");
     assert!((0.04..=0.12).contains(&swing), "SoC swing {swing}");

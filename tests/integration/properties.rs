@@ -25,7 +25,7 @@ use hevsize::ems::ecms::Ecms;
 use hevsize::ems::equivalence::SPolicy;
 use hevsize::powertrain::battery::{Battery, Cell, PowerLimit};
 use hevsize::powertrain::motor::Motor;
-use hevsize::powertrain::road::Body;
+use hevsize::powertrain::road::{Body, RoadLoad};
 use hevsize::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
 use hevsize::sizing::power::{BrakingPoint, recovered_energy_share};
 use hevsize::table::{Table1, Table2};
@@ -519,7 +519,14 @@ fn perturbed(case: &VehicleCase) -> Vehicle {
     let v = Vehicle {
         body: Body {
             mass_kg: case.mass_kg,
-            frontal_area_m2: case.frontal_area_m2,
+            // The shipped c_d 0.316 and k_r 0.013 at the case's frontal area and mass.
+            road_load: RoadLoad::from_drag_and_rolling(
+                case.mass_kg,
+                0.316,
+                case.frontal_area_m2,
+                0.013,
+                1.2,
+            ),
             ..base.body.clone()
         },
         auxiliary: Auxiliary {

@@ -154,12 +154,66 @@ fn assert_balances(report: &Report, what: &str) {
     }
 }
 
+/// GTR 15's cycle energy, E_cycle = sum of max(F_i, 0) d_i with F_i = f0 + f1 v + f2 v^2 + m a_i at
+/// each step's mean speed (REFERENCE.md), by hand from the WLTC 3b trace and the spec's road load
+/// (m: the vehicle and its rotating parts' equivalent), J.
+fn wltc_3b_cycle_energy_j(stem: &str) -> f64 {
+    let v = hevsize::spec::load(&vehicle(stem)).unwrap();
+    let r = &v.body.road_load;
+    let mass_kg = v.body.inertial_mass_kg(0.0);
+    let trace =
+        fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("cycles/wltc_class3b.csv"))
+            .unwrap();
+    let samples: Vec<(f64, f64)> = trace
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let mut f = l.split(',').map(|x| x.trim().parse::<f64>().unwrap());
+            (f.next().unwrap(), f.next().unwrap() / 3.6)
+        })
+        .collect();
+    samples
+        .windows(2)
+        .map(|w| {
+            let (dt, mean) = (w[1].0 - w[0].0, 0.5 * (w[0].1 + w[1].1));
+            let kmh = 3.6 * mean;
+            let rolling = if mean > 0.0 { r.f0_n } else { 0.0 };
+            let force = rolling
+                + r.f1_n_per_kmh * kmh
+                + r.f2_n_per_kmh2 * kmh * kmh
+                + mass_kg * (w[1].1 - w[0].1) / dt;
+            force.max(0.0) * mean * dt
+        })
+        .sum()
+}
+
 #[test]
-fn ice_only_wltc_3b_matches_paper_table_2() {
+fn ice_only_wltc_3b_against_the_hand_check() {
     let r = simulate("p2_phev", &["--ems", "ice-only", "--json"]);
     let s = &r.summary;
-    assert_in(num(s, "cycle.fuel_l_100km"), 7.5, 7.8, "fuel, l/100 km");
-    assert_in(num(s, "cycle.co2_g_km"), 198.0, 206.0, "CO2, g/km");
+    // The wheel work is GTR 15's cycle energy of the van's road load, by hand: 7.0546 kWh.
+    let e_cycle_j = wltc_3b_cycle_energy_j("p2_phev");
+    assert_within(e_cycle_j / 3.6e6, 7.0546, 1e-4, "hand E_cycle, kWh");
+    assert_within(
+        num(s, "cycle.wheel_traction_kwh"),
+        e_cycle_j / 3.6e6,
+        1e-9,
+        "wheel traction, kWh",
+    );
+    // Hand check of the fuel (VALIDATION.md): the engine's positive work is about E_cycle over
+    // the driveline's 0.955 plus the converter's and the 300 W auxiliaries' 0.25 kWh (7.6 kWh),
+    // done mostly at 1300-2500 rpm and 100-250 N m, where the scaled OM611 map's efficiency is
+    // 0.34-0.37; with 38 g of idle fuel that is 9.0-9.9 l/100 km.
+    assert_in(num(s, "cycle.fuel_l_100km"), 9.0, 9.9, "fuel, l/100 km");
+    // The paper's Table 2 (7.5-7.8 l/100 km) is out of reach at this road load: even with the
+    // best driveline gear (0.985 * 0.98) and eq. 9's eta_ICE,max = 0.4 at every step, the cycle
+    // needs more than 7.8 l/100 km.
+    let v = hevsize::spec::load(&vehicle("p2_phev")).unwrap();
+    let aux_j = v.auxiliary.power_w / v.auxiliary.alternator_efficiency * 1800.0;
+    let best_fuel_kg = (e_cycle_j / (0.985 * 0.98) + aux_j) / (0.4 * 43e6);
+    let bound_l_100km = best_fuel_kg / 0.832 / WLTC_3B_KM * 100.0;
+    assert_within(bound_l_100km, 8.17, 0.005, "the eta 0.4 bound, l/100 km");
+    assert!(num(s, "cycle.fuel_l_100km") > bound_l_100km);
     assert_within(
         num(s, "cycle.distance_km"),
         WLTC_3B_KM,
@@ -287,7 +341,8 @@ fn mild_hybrid_saves_fuel_over_ice_only() {
     let ice_l = num(&ice.summary, "cycle.fuel_l_100km");
     let hybrid_l = num(&hybrid.summary, "cycle.fuel_l_100km");
     let saving = 1.0 - hybrid_l / ice_l;
-    assert_in(saving, 0.05, 0.30, "hybrid fuel saving");
+    // Issue 9's band on the van body: at least 10 % (the paper's Figure 18: about 17 %).
+    assert_in(saving, 0.10, 0.30, "hybrid fuel saving");
     // The hybrid carries its battery; the conventional vehicle does not.
     assert!(num(&hybrid.summary, "input.battery_mass_kg") > 0.0);
 }
