@@ -4,6 +4,7 @@ mod bad_input;
 mod capacity;
 mod power;
 mod properties;
+mod road_load;
 mod scale;
 mod simulate;
 
