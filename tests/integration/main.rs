@@ -7,6 +7,7 @@ mod properties;
 mod road_load;
 mod scale;
 mod simulate;
+mod validation_doc;
 
 /// Asserts that two report directories hold the same `files` files, byte for byte.
 pub fn assert_same_reports(a: &std::path::Path, b: &std::path::Path, files: usize) {
