@@ -140,7 +140,8 @@ pub struct PowerArgs {
 pub struct CapacityArgs {
     #[command(flatten)]
     pub common: CommonArgs,
-    /// Weighted CO2 target, g/km (paper: 48 g/km gives 25 kWh).
+    /// Weighted CO2 target, g/km (paper: 48 g/km gives 25 kWh; on the shipped van body it gives
+    /// about 30 kWh, see VALIDATION.md).
     #[arg(long, value_name = "G_KM", default_value_t = 48.0)]
     pub target_co2: f64,
     /// Tentative capacity E_Tent of eq. 5, kWh [default: the spec's pack energy].

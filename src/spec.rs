@@ -2,10 +2,11 @@
 //! and its validation into a checked [`Vehicle`]. Every error names the file, the line and
 //! column, the field, and what would be valid.
 //!
-//! Schema version 1. Sections: `[body]`, `[transmission]` (with `[transmission.shift]` and
-//! `[transmission.torque_converter]`), `[engine]` (with `full_load`, `motoring`, `fuel_map` and
-//! `fuel`), `[motor]` (with `losses`), `[battery]` (with `cell`), `[auxiliary]`, `[ecms]` (with
-//! `hysteresis` for the SoC-hysteresis policy). The README documents each field.
+//! Schema version 1. Sections: `[body]` (with `road_load`), `[transmission]` (with
+//! `[transmission.shift]` and `[transmission.torque_converter]`), `[engine]` (with `full_load`,
+//! `motoring`, `fuel_map` and `fuel`), `[motor]` (with `losses`), `[battery]` (with `cell`),
+//! `[auxiliary]`, `[ecms]` (with `hysteresis` for the SoC-hysteresis policy). The README
+//! documents each field.
 
 use std::ops::Range;
 use std::path::{Path, PathBuf};

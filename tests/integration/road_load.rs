@@ -183,13 +183,17 @@ fn shipped_bodies_as_coefficients_give_the_same_results() {
         ),
         ("p2_mhev", Some(3000.0 + mhev_battery_kg), &["power"], &[]),
     ];
+    // The shipped runs, once per command.
+    let mut shipped = std::collections::HashMap::new();
     for (k, (stem, test_mass_kg, args, tables)) in cases.into_iter().enumerate() {
         let converted = coefficient_form(stem, dir.path(), test_mass_kg);
-        let a = run(
-            args,
-            &crate::shipped_vehicle(stem),
-            &dir.path().join(format!("{k}_a")),
-        );
+        let a = shipped
+            .entry((stem, args))
+            .or_insert_with(|| {
+                let out = dir.path().join(format!("{k}_a"));
+                run(args, &crate::shipped_vehicle(stem), &out)
+            })
+            .clone();
         let b = run(args, &converted, &dir.path().join(format!("{k}_b")));
         let keep = |t: toml::Table| -> toml::Value {
             toml::Value::Table(
