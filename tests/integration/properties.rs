@@ -477,7 +477,7 @@ fn vehicle_case(s: impl Strategy<Value = f64>) -> impl Strategy<Value = VehicleC
     (
         any::<bool>(),
         1000.0..3500.0f64,
-        1.4..3.5f64,
+        1.4..5.0f64,
         0.0..1500.0f64,
         30.0..400.0f64,
         prop_oneof![1.0..4.0f64, Just(1.0)],

@@ -231,7 +231,7 @@ fn a_200_by_200_inline_fuel_map_validates_and_simulates() {
         .success();
     let (ice, _) = simulate_ok(dir.path(), &["--vehicle", spec_arg, "--ems", "ice-only"]);
     let fuel = float(&ice, "cycle.fuel_l_100km");
-    // the shipped map gives 7.5-7.8 l/100 km; a smooth Willans map is near it
+    // the shipped map gives 9.3 l/100 km on the van body; a smooth Willans map is near it
     assert!((5.0..11.0).contains(&fuel), "ICE-only {fuel} l/100 km");
     assert!(float(&ice, "cycle.energy_balance_error").abs() < 1e-9);
     let (hybrid, trace_lines) = simulate_ok(
