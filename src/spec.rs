@@ -530,87 +530,92 @@ fn build_road_load(c: &Ctx, b: &BodySpec, mass_kg: f64) -> Result<RoadLoad, Spec
             format!("both forms are given (`body.{name}` and `[body.road_load]`): {FORMS}"),
         )),
         (None, None) => Err(c.err("body", format!("no road load: {FORMS}"))),
-        (Some(r), None) => {
-            if let Some(rho) = b.air_density_kg_m3 {
-                return Err(c.err(
-                    "body.air_density_kg_m3",
-                    format!("{rho} is not used with `[body.road_load]`: its f2_n_per_kmh2 holds the air density; remove it"),
-                ));
-            }
-            let f = |name: &str| format!("body.road_load.{name}");
-            let f2 = r.f2_n_per_kmh2;
-            c.check(
-                f2 > 0.0 && f2 <= 1.0,
-                &f("f2_n_per_kmh2"),
-                f2,
-                "> 0 and <= 1",
-            )?;
-            let f1 = r.f1_n_per_kmh;
-            c.check(
-                f1.abs() <= 100.0,
-                &f("f1_n_per_kmh"),
-                f1,
-                ">= -100 and <= 100",
-            )?;
-            let f0 = c.within(&f("f0_n"), r.f0_n, 1e5)?;
-            // A negative f1 must not make the road load negative at any speed: its minimum,
-            // at v = -f1 / 2 f2, is f0 - f1^2 / 4 f2.
-            c.check(
-                f0 - f1.min(0.0).powi(2) / (4.0 * f2) > 0.0,
-                &f("f1_n_per_kmh"),
-                f1,
-                &format!(
-                    "above -2 sqrt(f0 f2) = {:.4}, so that the road load stays positive",
-                    -2.0 * (f0 * f2).sqrt()
-                ),
-            )?;
-            Ok(RoadLoad {
-                f0_n: f0,
-                f1_n_per_kmh: f1,
-                f2_n_per_kmh2: f2,
-                test_mass_kg: c.within(
-                    &f("test_mass_kg"),
-                    r.test_mass_kg,
-                    body_limit("mass_kg"),
-                )?,
-            })
-        }
+        (Some(r), None) => coast_down_road_load(c, r, b.air_density_kg_m3),
         (None, Some(_)) => {
             let mut values = [0.0; 3];
             for (value, (name, v)) in values.iter_mut().zip(physical) {
                 *value =
                     v.ok_or_else(|| c.err(&format!("body.{name}"), format!("missing: {FORMS}")))?;
             }
-            let [drag, area, rolling] = values;
-            c.check(
-                (0.0..=0.1).contains(&rolling),
-                "body.rolling_resistance",
-                rolling,
-                ">= 0 and <= 0.1",
-            )?;
-            let rho = b.air_density_kg_m3.ok_or_else(|| {
-                c.err(
-                    "body.air_density_kg_m3",
-                    "missing: the drag_coefficient form needs the air density",
-                )
-            })?;
-            Ok(RoadLoad::from_drag_and_rolling(
-                mass_kg,
-                c.within(
-                    "body.drag_coefficient",
-                    drag,
-                    body_limit("drag_coefficient"),
-                )?,
-                c.within("body.frontal_area_m2", area, body_limit("frontal_area_m2"))?,
-                rolling,
-                c.within(
-                    "body.air_density_kg_m3",
-                    rho,
-                    body_limit("air_density_kg_m3"),
-                )?,
-            ))
+            drag_and_rolling_road_load(c, values, b.air_density_kg_m3, mass_kg)
         }
     }
+}
+
+/// The `[body.road_load]` form; the air density is part of its f2 and may not be given too.
+fn coast_down_road_load(
+    c: &Ctx,
+    r: &RoadLoadSpec,
+    air_density_kg_m3: Option<f64>,
+) -> Result<RoadLoad, SpecError> {
+    if let Some(rho) = air_density_kg_m3 {
+        return Err(c.err(
+            "body.air_density_kg_m3",
+            format!("{rho} is not used with `[body.road_load]`: its f2_n_per_kmh2 holds the air density; remove it"),
+        ));
+    }
+    let f = |name: &str| format!("body.road_load.{name}");
+    let f2 = r.f2_n_per_kmh2;
+    c.check(
+        f2 > 0.0 && f2 <= 1.0,
+        &f("f2_n_per_kmh2"),
+        f2,
+        "> 0 and <= 1",
+    )?;
+    let f1 = r.f1_n_per_kmh;
+    c.check(
+        f1.abs() <= 100.0,
+        &f("f1_n_per_kmh"),
+        f1,
+        ">= -100 and <= 100",
+    )?;
+    let f0 = c.within(&f("f0_n"), r.f0_n, 1e5)?;
+    // A negative f1 must not make the road load negative at any speed: its minimum, at
+    // v = -f1 / 2 f2, is f0 - f1^2 / 4 f2.
+    c.check(
+        f0 - f1.min(0.0).powi(2) / (4.0 * f2) > 0.0,
+        &f("f1_n_per_kmh"),
+        f1,
+        &format!(
+            "above -2 sqrt(f0 f2) = {:.4}, so that the road load stays positive",
+            -2.0 * (f0 * f2).sqrt()
+        ),
+    )?;
+    Ok(RoadLoad {
+        f0_n: f0,
+        f1_n_per_kmh: f1,
+        f2_n_per_kmh2: f2,
+        test_mass_kg: c.within(&f("test_mass_kg"), r.test_mass_kg, body_limit("mass_kg"))?,
+    })
+}
+
+/// The c_d, A and k_r form (eq. 11) as coefficients at the body's mass.
+fn drag_and_rolling_road_load(
+    c: &Ctx,
+    [drag, area, rolling]: [f64; 3],
+    air_density_kg_m3: Option<f64>,
+    mass_kg: f64,
+) -> Result<RoadLoad, SpecError> {
+    c.check(
+        (0.0..=0.1).contains(&rolling),
+        "body.rolling_resistance",
+        rolling,
+        ">= 0 and <= 0.1",
+    )?;
+    let rho = air_density_kg_m3.ok_or_else(|| {
+        c.err(
+            "body.air_density_kg_m3",
+            "missing: the drag_coefficient form needs the air density",
+        )
+    })?;
+    let within = |name: &str, v: f64| c.within(&format!("body.{name}"), v, body_limit(name));
+    Ok(RoadLoad::from_drag_and_rolling(
+        mass_kg,
+        within("drag_coefficient", drag)?,
+        within("frontal_area_m2", area)?,
+        rolling,
+        within("air_density_kg_m3", rho)?,
+    ))
 }
 
 fn build_transmission(

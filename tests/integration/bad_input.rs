@@ -875,6 +875,19 @@ fn part_of_the_drag_and_rolling_form() {
 }
 
 #[test]
+fn drag_and_rolling_form_without_air_density() {
+    spec_case(
+        SpecCase::new(
+            "air_density_kg_m3 = 1.2",
+            "",
+            "body.air_density_kg_m3",
+            "missing: the drag_coefficient form needs the air density",
+        )
+        .at(At::Text("[body]")),
+    );
+}
+
+#[test]
 fn air_density_with_road_load_coefficients() {
     let mut more = REST_OF_DRAG_AND_ROLLING.to_vec();
     more.push(("\n[transmission]\n", ROAD_LOAD_TABLE));
