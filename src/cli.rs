@@ -183,7 +183,8 @@ pub struct PowerArgs {
 pub struct CapacityArgs {
     #[command(flatten)]
     pub common: CommonArgs,
-    /// Weighted CO2 target, g/km (paper: 48 g/km gives 25 kWh).
+    /// Weighted CO2 target, g/km (paper: 48 g/km gives 25 kWh; on the shipped van body it gives
+    /// about 30 kWh, see VALIDATION.md).
     #[arg(
         long,
         value_name = "G_KM",

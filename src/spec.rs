@@ -2,10 +2,11 @@
 //! and its validation into a checked [`Vehicle`]. Every error names the file, the line and
 //! column, the field, and what would be valid.
 //!
-//! Schema version 1. Sections: `[body]`, `[transmission]` (with `[transmission.shift]` and
-//! `[transmission.torque_converter]`), `[engine]` (with `full_load`, `motoring`, `fuel_map` and
-//! `fuel`), `[motor]` (with `losses`), `[battery]` (with `cell`), `[auxiliary]`, `[ecms]` (with
-//! `hysteresis` for the SoC-hysteresis policy). The README documents each field.
+//! Schema version 1. Sections: `[body]` (with `road_load`), `[transmission]` (with
+//! `[transmission.shift]` and `[transmission.torque_converter]`), `[engine]` (with `full_load`,
+//! `motoring`, `fuel_map` and `fuel`), `[motor]` (with `losses`), `[battery]` (with `cell`),
+//! `[auxiliary]`, `[ecms]` (with `hysteresis` for the SoC-hysteresis policy). The README
+//! documents each field.
 
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -17,7 +18,7 @@ use crate::powertrain::RPM_TO_RAD_S;
 use crate::powertrain::battery::{Battery, Cell};
 use crate::powertrain::engine::{Engine, Fuel};
 use crate::powertrain::motor::{LossModel, Motor};
-use crate::powertrain::road::Body;
+use crate::powertrain::road::{Body, RoadLoad};
 use crate::powertrain::transmission::{ShiftRule, Transmission};
 use crate::table::{Table1, Table2};
 use crate::vehicle::{Auxiliary, EcmsSettings, ElectricDrive, Vehicle};
@@ -189,12 +190,23 @@ struct SpecFile {
 #[serde(deny_unknown_fields)]
 struct BodySpec {
     mass_kg: f64,
-    drag_coefficient: f64,
-    frontal_area_m2: f64,
-    rolling_resistance: f64,
+    drag_coefficient: Option<f64>,
+    frontal_area_m2: Option<f64>,
+    rolling_resistance: Option<f64>,
     wheel_radius_m: f64,
     rotating_inertia_kg_m2: f64,
-    air_density_kg_m3: f64,
+    air_density_kg_m3: Option<f64>,
+    road_load: Option<RoadLoadSpec>,
+}
+
+/// `[body.road_load]`: coast-down coefficients instead of c_d, A and k_r.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RoadLoadSpec {
+    f0_n: f64,
+    f1_n_per_kmh: f64,
+    f2_n_per_kmh2: f64,
+    test_mass_kg: f64,
 }
 
 #[derive(Debug, Deserialize)]
@@ -448,12 +460,6 @@ impl<'a> Ctx<'a> {
         }
     }
 
-    /// A value in (0, max]: a road vehicle's physical range.
-    fn within(&self, field: &str, v: f64, max: f64) -> Result<f64, SpecError> {
-        self.check(v > 0.0 && v <= max, field, v, &format!("> 0 and <= {max}"))?;
-        Ok(v)
-    }
-
     /// `v` if it lies in its physical range.
     fn range(&self, field: &str, v: f64, bounds: Bounds) -> Result<f64, SpecError> {
         match out_of_range(v, bounds) {
@@ -578,45 +584,57 @@ fn build(c: &Ctx, s: SpecFile) -> Result<Vehicle, SpecError> {
     Ok(vehicle)
 }
 
-/// Upper ends of the body's physical ranges: road vehicles, from a quadricycle to a heavy truck.
-const BODY_LIMITS: [(&str, f64); 5] = [
-    ("mass_kg", 100_000.0),
-    ("drag_coefficient", 2.0),
-    ("frontal_area_m2", 20.0),
-    ("wheel_radius_m", 2.0),
-    ("air_density_kg_m3", 2.0),
-];
+// [body], [body.road_load]
+const MASS_KG: Bounds = Bounds::closed(
+    50.0,
+    100_000.0,
+    "from a light quadricycle to a heavy truck with its load",
+);
+const DRAG_COEFFICIENT: Bounds = Bounds::closed(
+    0.1,
+    2.0,
+    "record cars reach 0.2, vans 0.3-0.4, trucks 0.6-1.0",
+);
+const FRONTAL_AREA_M2: Bounds =
+    Bounds::closed(0.3, 20.0, "a motorcycle's 0.6 m2 to a truck's 10 m2");
+const ROLLING_RESISTANCE: Bounds =
+    Bounds::closed(0.0, 0.1, "road tyres roll at 0.005-0.015; 0.1 is deep sand");
+const WHEEL_RADIUS_M: Bounds =
+    Bounds::closed(0.1, 2.0, "a scooter's 0.15 m to a mining truck's 1.8 m");
+const ROTATING_INERTIA_KG_M2: Bounds = Bounds::closed(
+    0.0,
+    10_000.0,
+    "wheels and driveline at the axle: a car's few kg m2 to a truck's hundreds",
+);
+const AIR_DENSITY_KG_M3: Bounds = Bounds::closed(
+    0.5,
+    2.0,
+    "1.2 at sea level, 0.74 at 5000 m; cold dense air 1.45",
+);
+const F0_N: Bounds = Bounds::above(0.0, 100_000.0, "a car's 100-200 N to a truck's 3000 N");
+const F1_N_PER_KMH: Bounds = Bounds::closed(
+    -100.0,
+    100.0,
+    "the speed-linear term of a coast-down fit, a few N per km/h",
+);
+const F2_N_PER_KMH2: Bounds = Bounds::above(
+    0.0,
+    1.0,
+    "the quadratic term: a car's 0.03, a van's 0.06, a truck's 0.2 N per (km/h)2",
+);
 
 fn build_body(c: &Ctx, b: &BodySpec) -> Result<Body, SpecError> {
-    let limit = |name: &str| {
-        BODY_LIMITS
-            .iter()
-            .find(|(n, _)| *n == name)
-            .map_or(f64::MAX, |(_, m)| *m)
-    };
-    let within = |name: &str, v: f64| c.within(&format!("body.{name}"), v, limit(name));
-    let rolling = b.rolling_resistance;
-    c.check(
-        (0.0..=0.1).contains(&rolling),
-        "body.rolling_resistance",
-        rolling,
-        ">= 0 and <= 0.1",
-    )?;
-    let inertia = b.rotating_inertia_kg_m2;
-    c.check(
-        (0.0..=1e4).contains(&inertia),
+    let inertia = c.range(
         "body.rotating_inertia_kg_m2",
-        inertia,
-        ">= 0 and <= 10000",
+        b.rotating_inertia_kg_m2,
+        ROTATING_INERTIA_KG_M2,
     )?;
+    let mass_kg = c.range("body.mass_kg", b.mass_kg, MASS_KG)?;
     Ok(Body {
-        mass_kg: within("mass_kg", b.mass_kg)?,
-        drag_coefficient: within("drag_coefficient", b.drag_coefficient)?,
-        frontal_area_m2: within("frontal_area_m2", b.frontal_area_m2)?,
-        rolling_resistance: rolling,
-        wheel_radius_m: within("wheel_radius_m", b.wheel_radius_m)?,
+        mass_kg,
+        road_load: build_road_load(c, b, mass_kg)?,
+        wheel_radius_m: c.range("body.wheel_radius_m", b.wheel_radius_m, WHEEL_RADIUS_M)?,
         rotating_inertia_kg_m2: inertia,
-        air_density_kg_m3: within("air_density_kg_m3", b.air_density_kg_m3)?,
     })
 }
 
@@ -807,6 +825,92 @@ const S_SEARCH: Bounds = Bounds::above(
 );
 const ELECTRIC_DRIVE_MAX_SPEED_KMH: Bounds =
     Bounds::closed(0.0, 500.0, "from never to any road speed");
+
+/// The body's road load from exactly one of its two forms: c_d, A and k_r (with the air
+/// density), or the `[body.road_load]` coefficients.
+fn build_road_load(c: &Ctx, b: &BodySpec, mass_kg: f64) -> Result<RoadLoad, SpecError> {
+    const FORMS: &str = "give exactly one road-load form: either `drag_coefficient`, `frontal_area_m2` and `rolling_resistance` (with `air_density_kg_m3`), or a `[body.road_load]` table with `f0_n`, `f1_n_per_kmh`, `f2_n_per_kmh2` and `test_mass_kg`";
+    let physical = [
+        ("drag_coefficient", b.drag_coefficient),
+        ("frontal_area_m2", b.frontal_area_m2),
+        ("rolling_resistance", b.rolling_resistance),
+    ];
+    let given = physical.iter().find(|(_, v)| v.is_some());
+    match (&b.road_load, given) {
+        (Some(_), Some((name, _))) => Err(c.err(
+            "body.road_load",
+            format!("both forms are given (`body.{name}` and `[body.road_load]`): {FORMS}"),
+        )),
+        (None, None) => Err(c.err("body", format!("no road load: {FORMS}"))),
+        (Some(r), None) => coast_down_road_load(c, r, b.air_density_kg_m3),
+        (None, Some(_)) => {
+            let mut values = [0.0; 3];
+            for (value, (name, v)) in values.iter_mut().zip(physical) {
+                *value =
+                    v.ok_or_else(|| c.err(&format!("body.{name}"), format!("missing: {FORMS}")))?;
+            }
+            drag_and_rolling_road_load(c, values, b.air_density_kg_m3, mass_kg)
+        }
+    }
+}
+
+/// The `[body.road_load]` form; the air density is part of its f2 and may not be given too.
+fn coast_down_road_load(
+    c: &Ctx,
+    r: &RoadLoadSpec,
+    air_density_kg_m3: Option<f64>,
+) -> Result<RoadLoad, SpecError> {
+    if let Some(rho) = air_density_kg_m3 {
+        return Err(c.err(
+            "body.air_density_kg_m3",
+            format!("{rho} is not used with `[body.road_load]`: its f2_n_per_kmh2 holds the air density; remove it"),
+        ));
+    }
+    let f = |name: &str| format!("body.road_load.{name}");
+    let f2 = c.range(&f("f2_n_per_kmh2"), r.f2_n_per_kmh2, F2_N_PER_KMH2)?;
+    let f1 = c.range(&f("f1_n_per_kmh"), r.f1_n_per_kmh, F1_N_PER_KMH)?;
+    let f0 = c.range(&f("f0_n"), r.f0_n, F0_N)?;
+    // A negative f1 must not make the road load negative at any speed: its minimum, at
+    // v = -f1 / 2 f2, is f0 - f1^2 / 4 f2.
+    c.check(
+        f0 - f1.min(0.0).powi(2) / (4.0 * f2) > 0.0,
+        &f("f1_n_per_kmh"),
+        f1,
+        &format!(
+            "above -2 sqrt(f0 f2) = {:.4}, so that the road load stays positive",
+            -2.0 * (f0 * f2).sqrt()
+        ),
+    )?;
+    Ok(RoadLoad {
+        f0_n: f0,
+        f1_n_per_kmh: f1,
+        f2_n_per_kmh2: f2,
+        test_mass_kg: c.range(&f("test_mass_kg"), r.test_mass_kg, MASS_KG)?,
+    })
+}
+
+/// The c_d, A and k_r form (eq. 11) as coefficients at the body's mass.
+fn drag_and_rolling_road_load(
+    c: &Ctx,
+    [drag, area, rolling]: [f64; 3],
+    air_density_kg_m3: Option<f64>,
+    mass_kg: f64,
+) -> Result<RoadLoad, SpecError> {
+    let rolling = c.range("body.rolling_resistance", rolling, ROLLING_RESISTANCE)?;
+    let rho = air_density_kg_m3.ok_or_else(|| {
+        c.err(
+            "body.air_density_kg_m3",
+            "missing: the drag_coefficient form needs the air density",
+        )
+    })?;
+    Ok(RoadLoad::from_drag_and_rolling(
+        mass_kg,
+        c.range("body.drag_coefficient", drag, DRAG_COEFFICIENT)?,
+        c.range("body.frontal_area_m2", area, FRONTAL_AREA_M2)?,
+        rolling,
+        c.range("body.air_density_kg_m3", rho, AIR_DENSITY_KG_M3)?,
+    ))
+}
 
 fn build_transmission(
     c: &Ctx,

@@ -4,15 +4,18 @@ mod bad_input;
 mod capacity;
 mod flags;
 mod fuel_map_csv;
+mod golden;
 mod misses;
 #[cfg(target_os = "linux")]
 mod out_dir;
 mod power;
 mod properties;
+mod road_load;
 mod scale;
 mod simulate;
 mod soc_window;
 mod spec_mutations;
+mod validation_doc;
 
 /// Asserts that two report directories hold the same `files` files, byte for byte, besides the
 /// marker `.hevsize-report` that each holds (it names the out dir in the command line).
