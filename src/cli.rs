@@ -31,6 +31,8 @@ pub enum Command {
     /// torque locus, the WLTP CD+CS test with utility-factor weighting (eq. 1-3), the battery for
     /// a CO2 target (eq. 4-5) verified by simulation, and a sweep of capacities (Table 4).
     Capacity(CapacityArgs),
+    /// List the built-in drive cycles: duration, distance, maximum and mean speed, phases.
+    Cycles(CyclesArgs),
 }
 
 /// Options every command that writes a report shares.
@@ -39,8 +41,11 @@ pub struct CommonArgs {
     /// The vehicle spec (TOML).
     #[arg(long, value_name = "FILE")]
     pub vehicle: PathBuf,
-    /// Drive cycle: a built-in name (wltc_class3b, wltc_class3a) or a CSV file with
-    /// `time_s` and `speed_kmh` or `speed_m_s` columns (and optionally `phase`).
+    /// Drive cycle: a built-in name (wltc_class1, wltc_class2, wltc_class3a, wltc_class3b or
+    /// wltc, nedc, udds, ftp75, hwfet; `hevsize cycles` lists them) or a CSV file with `time_s`
+    /// and `speed_kmh` or `speed_m_s` columns (and optionally `phase`); samples at most 60 s
+    /// apart, speeds at most 400 km/h. The WLTP procedures run on any cycle; the summary notes
+    /// one that is not a WLTC.
     #[arg(long, value_name = "NAME|PATH", default_value = "wltc_class3b")]
     pub cycle: String,
     /// Out dir for the report [default: hevsize-out/<vehicle stem>/<command>/].
@@ -157,4 +162,24 @@ pub struct CapacityArgs {
         default_value = "5,10,15,20,25,30,35,40"
     )]
     pub sweep: Vec<f64>,
+    /// Utility-factor curves for eq. 1-5: eu-2017 (Regulation (EU) 2017/1151, d_n = 800 km),
+    /// eu-6e-bis (Regulation (EU) 2023/443, d_n = 2200 km), eu-6e-bis-fcm (from 2027,
+    /// d_n = 4260 km), or a file (TOML: `norm_distance_km` and `coefficients`, or
+    /// `distance_km` and `utility_factor` arrays; CSV: `distance_km,utility_factor`). Several,
+    /// comma-separated, compare the regulations on the same simulations; the first sizes the
+    /// pack.
+    #[arg(
+        long,
+        value_name = "CURVE,...",
+        value_delimiter = ',',
+        default_value = "eu-2017"
+    )]
+    pub utility_factor: Vec<String>,
+}
+
+#[derive(Debug, Args)]
+pub struct CyclesArgs {
+    /// Print the list as JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
 }

@@ -31,6 +31,7 @@ fn main() -> ExitCode {
         cli::Command::Validate(a) => commands::validate::run(a),
         cli::Command::Power(a) => commands::power::run(a),
         cli::Command::Capacity(a) => commands::capacity::run(a),
+        cli::Command::Cycles(a) => commands::cycles::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

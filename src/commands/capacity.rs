@@ -10,13 +10,15 @@ use hevsize::report::trace::trace_csv;
 use hevsize::sim::{Manager, Options, Start, simulate};
 use hevsize::sizing::capacity::{
     CapacityRow, EmRequirement, Estimate, Iteration, LinearFit, LocusPoint, TargetError,
-    battery_for_capacity, em_requirement, ice_torque_locus, linear_fit, size_for_target, sweep,
+    TargetSizing, Tests, battery_for_capacity, em_requirement, estimate, ice_torque_locus,
+    linear_fit, size_for_target, sweep,
 };
 use hevsize::sizing::ev_performance::{
     EvPerformance, TractionPoint, ev_performance, traction_curve,
 };
 use hevsize::sizing::pack::{PackDesign, design_pack};
 use hevsize::wltp::cd_cs::{CdCsError, CdCsTest, OvcResults, PhaseResult};
+use hevsize::wltp::utility_factor::UtilityFactor;
 
 use super::{Failure, Header, Progress, finish, load, out_dir, to_toml};
 use crate::cli::CapacityArgs;
@@ -30,6 +32,8 @@ struct Summary {
     em_requirement: EmRequirementOut,
     em: Em,
     ev_performance: EvPerformance,
+    /// The curve that sized the pack (the first of --utility-factor).
+    utility_factor: UtilityFactor,
     estimate: Estimate,
     iterations: Vec<Iteration>,
     battery: BatteryOut,
@@ -39,13 +43,40 @@ struct Summary {
     #[serde(skip_serializing_if = "Option::is_none")]
     range_fit_km_per_kwh: Option<LinearFit>,
     sweep: Vec<CapacityRow>,
+    /// Eq. 1-5 under each curve of --utility-factor, on the same simulations.
+    by_utility_factor: Vec<CurveResult>,
 }
 
+/// The target sizing and the sweep's weighted CO2 under one curve.
+#[derive(Debug, Serialize)]
+struct CurveResult {
+    utility_factor: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    norm_distance_km: Option<f64>,
+    /// The sized capacity, absent when the target cannot be met under this curve.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    capacity_kwh: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    co2_weighted_g_km: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    r_cda_km: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    utility_factor_r_cda: Option<f64>,
+    /// Why the target was not met under this curve.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    not_sized: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    estimate: Option<Estimate>,
+    iterations: Vec<Iteration>,
+    sweep_co2_weighted_g_km: Vec<f64>,
+    sweep_utility_factor_r_cda: Vec<f64>,
+}
 #[derive(Debug, Serialize)]
 struct Input {
     #[serde(flatten)]
     header: Header,
     target_co2_g_km: f64,
+    utility_factors: Vec<String>,
     tentative_kwh: f64,
     max_kwh: f64,
     sweep_kwh: Vec<f64>,
@@ -108,7 +139,26 @@ fn check_args(a: &CapacityArgs) -> Result<(), Failure> {
     if let Some(&e) = a.sweep.iter().find(|e| !(e.is_finite() && **e > 0.0)) {
         return bad("sweep", e, "a list of capacities > 0");
     }
+    if let Some((i, name)) = a
+        .utility_factor
+        .iter()
+        .enumerate()
+        .find(|(i, n)| a.utility_factor[..*i].contains(n))
+    {
+        return Err(Failure::Usage(format!(
+            "--utility-factor: `{name}` is given twice (item {}): give each curve once",
+            i + 1
+        )));
+    }
     Ok(())
+}
+
+/// What a target sizing failure says, as exit 3 for the curve that sizes the pack.
+fn target_failure(e: TargetError) -> Failure {
+    match e {
+        TargetError::Capacity(c) => cd_failure(c.source),
+        other => Failure::Infeasible(other.to_string()),
+    }
 }
 
 fn cd_failure(e: CdCsError) -> Failure {
@@ -120,6 +170,11 @@ fn cd_failure(e: CdCsError) -> Failure {
 
 pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
     check_args(args)?;
+    let curves = args
+        .utility_factor
+        .iter()
+        .map(|c| UtilityFactor::resolve(c))
+        .collect::<Result<Vec<_>, _>>()?;
     let loaded = load(&args.common)?;
     let (vehicle, cycle) = (&loaded.vehicle, &loaded.cycle);
     let progress = Progress::new(&args.common);
@@ -162,17 +217,42 @@ pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
     let curve_top = performance.top_speed_kmh;
     let curve = traction_curve(&with_tentative, (curve_top + 20.0).min(300.0), 1.0);
 
-    // 3-5. The target sizing and the sweep, side by side (each deterministic on its own).
+    // 3-5. The target sizing under each curve (on one set of tests) and the sweep, side by side
+    // (each deterministic on its own).
     progress.say("capacity: sizing for the CO2 target and the sweep");
-    let (target, rows) = rayon::join(
-        || size_for_target(&sized, cycle, tentative_kwh, args.target_co2, args.max_kwh),
-        || sweep(&sized, cycle, &args.sweep),
+    let (targets, rows) = rayon::join(
+        || {
+            let mut tests = Tests::new(&sized, cycle);
+            curves
+                .iter()
+                .map(|uf| {
+                    let (e, target, max) = (tentative_kwh, args.target_co2, args.max_kwh);
+                    let sized = size_for_target(&mut tests, uf, e, target, max);
+                    // A curve that cannot be sized still shows its estimate, where eq. 4 has one.
+                    let first = match &sized {
+                        Ok(t) => Some(t.estimate),
+                        Err(_) => estimate(&mut tests, uf, e, target, max).ok().map(|r| r.0),
+                    };
+                    (first, sized)
+                })
+                .collect::<Vec<_>>()
+        },
+        || sweep(&sized, cycle, &args.sweep, &curves),
     );
-    let target = target.map_err(|e| match e {
-        TargetError::Capacity(c) => cd_failure(c.source),
-        other => Failure::Infeasible(other.to_string()),
-    })?;
     let rows = rows.map_err(|e| cd_failure(e.source))?;
+    let mut targets = targets.into_iter();
+    let (first_estimate, target) = targets.next().expect("one target per curve");
+    let target = target.map_err(target_failure)?;
+    // Another curve's failure, even a capacity whose test fails, is reported with that curve.
+    let others: Vec<_> = targets.collect();
+    let by_utility_factor: Vec<CurveResult> = std::iter::once((first_estimate, Ok(&target)))
+        .chain(others.iter().map(|(e, t)| (*e, t.as_ref())))
+        .zip(&curves)
+        .zip(&rows)
+        .map(|(((e, t), uf), rows)| curve_result(uf, e, t, rows))
+        .collect();
+    let mut rows = rows.into_iter();
+    let rows = rows.next().expect("one sweep per curve");
 
     // 6. The pack for the sized capacity.
     let battery = battery_for_capacity(&sized.drive.battery, target.row.capacity_kwh);
@@ -188,8 +268,12 @@ pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
         command: "capacity",
         hevsize_version: env!("CARGO_PKG_VERSION"),
         input: Input {
-            header: loaded.header(&args.common),
+            header: loaded.header(
+                &args.common,
+                Some("the WLTP charge-depleting + charge-sustaining test"),
+            ),
             target_co2_g_km: args.target_co2,
+            utility_factors: curves.iter().map(|c| c.name.clone()).collect(),
             tentative_kwh,
             max_kwh: args.max_kwh,
             sweep_kwh: args.sweep.clone(),
@@ -208,6 +292,7 @@ pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
             max_efficiency: motor.max_efficiency(),
         },
         ev_performance: performance,
+        utility_factor: curves[0].clone(),
         estimate: target.estimate,
         iterations: target.iterations.clone(),
         battery: BatteryOut {
@@ -227,6 +312,7 @@ pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
                 .collect::<Vec<_>>(),
         ),
         sweep: rows,
+        by_utility_factor,
     };
 
     let dir = out_dir(&args.common, "capacity");
@@ -249,6 +335,16 @@ pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
     )?;
     out.write("fig11_soc_speed.svg", fig11(&target.test, cycle).as_bytes())?;
     out.write("fig12_capacity_sweep.svg", fig12(&summary.sweep).as_bytes())?;
+    if curves.len() > 1 {
+        out.write(
+            "sweep_by_utility_factor.csv",
+            &sweep_by_curve_csv(&summary.sweep, &summary.by_utility_factor),
+        )?;
+        out.write(
+            "fig_co2_by_utility_factor.svg",
+            fig_by_curve(&summary.sweep, &summary.by_utility_factor, args.target_co2).as_bytes(),
+        )?;
+    }
     let Some(files) = finish(out, &args.common, &summary)? else {
         return Ok(());
     };
@@ -259,6 +355,9 @@ pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
         &summary.ev_performance,
     );
     outln!("hevsize capacity: {} on {}", vehicle.name, cycle.name);
+    if let Some(note) = &summary.input.header.note {
+        outln!("  note: {note}");
+    }
     outln!(
         "  EM from the ICE-only locus: {:.1} N m at {:.0} rpm, {:.1} kW (largest power request {:.1} kW at {:.0} rpm)",
         em.peak_torque_nm,
@@ -277,8 +376,9 @@ pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
         e.gradeability_60_kmh_percent
     );
     outln!(
-        "  target {:.1} g/km: estimate {:.2} kWh from {:.1} kWh, verified {:.2} kWh in {} runs -> {:.1} g/km",
+        "  target {:.1} g/km under {}: estimate {:.2} kWh from {:.1} kWh, verified {:.2} kWh in {} runs -> {:.1} g/km",
         args.target_co2,
+        curves[0].name,
         summary.estimate.capacity_target_kwh,
         tentative_kwh,
         summary.battery.capacity_kwh,
@@ -320,8 +420,134 @@ pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
             r.utility_factor_r_cda
         );
     }
+    if curves.len() > 1 {
+        outln!("  by utility factor (same simulations; R_CDA does not depend on the curve):");
+        for c in &summary.by_utility_factor {
+            match (c.capacity_kwh, c.co2_weighted_g_km, c.utility_factor_r_cda) {
+                (Some(kwh), Some(co2), Some(phi)) => outln!(
+                    "    {:<14} {:>7.2} kWh for {:.1} g/km, UF(R_CDA) {:.3}; sweep CO2_w {}",
+                    c.utility_factor,
+                    kwh,
+                    co2,
+                    phi,
+                    list(&c.sweep_co2_weighted_g_km)
+                ),
+                _ => outln!(
+                    "    {:<14} not sized{}: {}; sweep CO2_w {}",
+                    c.utility_factor,
+                    c.estimate
+                        .map(|e| format!(" (eq. 4-5 estimate {:.1} kWh)", e.capacity_target_kwh))
+                        .unwrap_or_default(),
+                    c.not_sized.as_deref().unwrap_or(""),
+                    list(&c.sweep_co2_weighted_g_km)
+                ),
+            }
+        }
+    }
     outln!("  wrote {} files in {}", files.len(), dir.display());
     Ok(())
+}
+
+/// Numbers to one decimal, space-separated.
+fn list(values: &[f64]) -> String {
+    values
+        .iter()
+        .map(|v| format!("{v:.1}"))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// A curve's target sizing (or why it failed) and its sweep.
+fn curve_result(
+    uf: &UtilityFactor,
+    estimate: Option<Estimate>,
+    target: Result<&TargetSizing, &TargetError>,
+    rows: &[CapacityRow],
+) -> CurveResult {
+    let sized = target.ok();
+    CurveResult {
+        utility_factor: uf.name.clone(),
+        norm_distance_km: uf.norm_distance_km(),
+        capacity_kwh: sized.map(|t| t.row.capacity_kwh),
+        co2_weighted_g_km: sized.map(|t| t.row.co2_weighted_g_km),
+        r_cda_km: sized.map(|t| t.row.r_cda_km),
+        utility_factor_r_cda: sized.map(|t| t.row.utility_factor_r_cda),
+        not_sized: target.err().map(|e| e.to_string()),
+        estimate,
+        iterations: sized.map(|t| t.iterations.clone()).unwrap_or_default(),
+        sweep_co2_weighted_g_km: rows.iter().map(|r| r.co2_weighted_g_km).collect(),
+        sweep_utility_factor_r_cda: rows.iter().map(|r| r.utility_factor_r_cda).collect(),
+    }
+}
+
+fn sweep_by_curve_csv(rows: &[CapacityRow], curves: &[CurveResult]) -> Vec<u8> {
+    #[derive(Serialize)]
+    struct Row<'a> {
+        utility_factor: &'a str,
+        capacity_kwh: f64,
+        r_cda_km: f64,
+        utility_factor_r_cda: f64,
+        co2_weighted_g_km: f64,
+    }
+    let out: Vec<Row> = curves
+        .iter()
+        .flat_map(|c| {
+            rows.iter().enumerate().map(move |(j, r)| Row {
+                utility_factor: &c.utility_factor,
+                capacity_kwh: r.capacity_kwh,
+                r_cda_km: r.r_cda_km,
+                utility_factor_r_cda: c.sweep_utility_factor_r_cda[j],
+                co2_weighted_g_km: c.sweep_co2_weighted_g_km[j],
+            })
+        })
+        .collect();
+    csv_of(&out)
+}
+
+/// Weighted CO2 against capacity, one line per curve, with each curve's sized capacity.
+fn fig_by_curve(rows: &[CapacityRow], curves: &[CurveResult], target_g_km: f64) -> String {
+    let sized = curves.iter().filter_map(|c| c.capacity_kwh);
+    let x_max = rows
+        .iter()
+        .map(|r| r.capacity_kwh)
+        .chain(sized)
+        .fold(1.0, f64::max)
+        * 1.05;
+    let y_max = curves
+        .iter()
+        .flat_map(|c| c.sweep_co2_weighted_g_km.iter().copied())
+        .chain([target_g_km])
+        .fold(1.0, f64::max)
+        * 1.05;
+    let mut chart = Chart::new(
+        "Weighted CO2 against capacity under each utility factor",
+        "battery capacity (kWh)",
+        "weighted CO2 (g/km)",
+        (0.0, x_max),
+        (0.0, y_max),
+    );
+    chart.line(
+        &[(0.0, target_g_km), (x_max, target_g_km)],
+        "black",
+        &format!("target {target_g_km} g/km"),
+    );
+    for (k, c) in curves.iter().enumerate() {
+        let colour = PALETTE[k % PALETTE.len()];
+        let line: Vec<(f64, f64)> = rows
+            .iter()
+            .zip(&c.sweep_co2_weighted_g_km)
+            .map(|(r, &co2)| (r.capacity_kwh, co2))
+            .collect();
+        chart.line(&line, colour, &c.utility_factor);
+        if let (Some(kwh), Some(co2)) = (c.capacity_kwh, c.co2_weighted_g_km) {
+            chart.scatter(
+                &[(kwh, co2)],
+                colour,
+                &format!("{}: sized", c.utility_factor),
+            );
+        }
+    }
+    chart.render()
 }
 
 /// A time to one decimal, or "never" for a speed not reached.

@@ -1,6 +1,7 @@
 //! One file per command: each loads its inputs, calls the library and writes its report.
 
 pub mod capacity;
+pub mod cycles;
 pub mod power;
 pub mod simulate;
 pub mod validate;
@@ -13,6 +14,7 @@ use hevsize::sim::TraceMiss;
 use hevsize::spec::SpecError;
 use hevsize::vehicle::Vehicle;
 use hevsize::wltp::charge_sustaining::TuneError;
+use hevsize::wltp::utility_factor::UfError;
 
 use crate::cli::CommonArgs;
 
@@ -23,6 +25,8 @@ pub enum Failure {
     Spec(#[from] SpecError),
     #[error("{0}")]
     Cycle(#[from] CycleError),
+    #[error("{0}")]
+    UtilityFactor(#[from] UfError),
     #[error("{0}")]
     Usage(String),
     #[error(transparent)]
@@ -45,7 +49,11 @@ impl From<TuneError> for Failure {
 impl Failure {
     pub fn exit_code(&self) -> u8 {
         match self {
-            Failure::Spec(_) | Failure::Cycle(_) | Failure::Usage(_) | Failure::Report(_) => 2,
+            Failure::Spec(_)
+            | Failure::Cycle(_)
+            | Failure::UtilityFactor(_)
+            | Failure::Usage(_)
+            | Failure::Report(_) => 2,
             Failure::Miss(_) | Failure::Infeasible(_) => 3,
         }
     }
@@ -65,17 +73,32 @@ pub struct Header {
     pub spec_fingerprint: String,
     pub vehicle_name: String,
     pub cycle: String,
+    /// Set when a WLTP procedure runs on a cycle that is not a WLTC.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
 }
 
 impl Loaded {
-    pub fn header(&self, common: &CommonArgs) -> Header {
+    /// The header; `procedure` names the WLTP procedure the command runs on the cycle, if any.
+    pub fn header(&self, common: &CommonArgs, procedure: Option<&str>) -> Header {
         Header {
             vehicle_file: common.vehicle.display().to_string(),
             spec_fingerprint: self.fingerprint.clone(),
             vehicle_name: self.vehicle.name.clone(),
             cycle: self.cycle.name.clone(),
+            note: procedure.and_then(|p| wltp_note(&self.cycle, p)),
         }
     }
+}
+
+/// The note for a WLTP procedure run on a cycle other than a WLTC.
+pub fn wltp_note(cycle: &Cycle, procedure: &str) -> Option<String> {
+    (!cycle.is_wltc()).then(|| {
+        format!(
+            "{procedure} is defined on the WLTC; run here on {}, with the 0.5 % charge-sustaining balance allowance of the 4-phase WLTC",
+            cycle.name
+        )
+    })
 }
 
 /// Progress lines on stderr, shown only when it is a terminal and not `--quiet`.

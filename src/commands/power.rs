@@ -249,7 +249,10 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
         command: "power",
         hevsize_version: env!("CARGO_PKG_VERSION"),
         input: Input {
-            header: loaded.header(&args.common),
+            header: loaded.header(
+                &args.common,
+                Some("the WLTP charge-sustaining balance criterion of the validation runs"),
+            ),
             target_recovery: args.target_recovery,
             em_chosen_by: chosen_by,
             power_grid_kw: [args.power_step_kw, args.power_max_kw, args.power_step_kw],
@@ -324,6 +327,9 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
         &summary.chosen,
     );
     outln!("hevsize power: {} on {}", vehicle.name, cycle.name);
+    if let Some(note) = &summary.input.header.note {
+        outln!("  note: {note}");
+    }
     outln!(
         "  braking energy {:.3} kWh at the EM shaft over {} steps",
         summary.braking.energy_kwh,

@@ -7,7 +7,7 @@ use hevsize::ems::equivalence::SPolicy;
 use hevsize::report::summary::{PhaseSummary, SpanSummary, phase_summaries};
 use hevsize::report::{OutDir, trace::trace_csv};
 use hevsize::sim::{Manager, Options, Run, Start, simulate};
-use hevsize::wltp::charge_sustaining::{CsCheck, TuneError, tune_s};
+use hevsize::wltp::charge_sustaining::{CsCheck, TuneError, balance_fraction, tune_s};
 
 use super::{Failure, Header, finish, load, out_dir, to_toml};
 use crate::cli::{EmsChoice, SimulateArgs};
@@ -110,7 +110,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
             },
             drive.ecms.s_search_min,
             drive.ecms.s_search_max,
-            phases,
+            balance_fraction(cycle),
         )
         .map_err(|e| match (e, policy) {
             (TuneError::NotBracketed { change_at_min_wh: a, change_at_max_wh: b, .. }, SPolicy::Hysteresis(h)) if a == b => {
@@ -133,7 +133,11 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
         command: "simulate",
         hevsize_version: env!("CARGO_PKG_VERSION"),
         input: Input {
-            header: loaded.header(&args.common),
+            header: loaded.header(
+                &args.common,
+                args.tune_cs
+                    .then_some("the WLTP charge-sustaining balance criterion of --tune-cs"),
+            ),
             ems: if ice_only { "ice-only" } else { "ecms" },
             s_policy: match (ice_only, policy) {
                 (true, _) => "none",
@@ -149,7 +153,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
             s_tuner_evaluations: evaluations,
             cycle_energy_kwh: demand.cycle_energy_j() / 3.6e6,
         },
-        charge_sustaining: (!ice_only).then(|| CsCheck::of_run(&run, &demand, phases)),
+        charge_sustaining: (!ice_only).then(|| CsCheck::of_run(&run, &demand, cycle)),
         cycle: SpanSummary::new(&run.totals, fuel),
         phases: phase_summaries(cycle, &run, fuel),
     };
@@ -167,6 +171,9 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
         cycle.name,
         summary.input.ems
     );
+    if let Some(note) = &summary.input.header.note {
+        outln!("  note: {note}");
+    }
     outln!(
         "  distance {:.3} km, fuel {:.2} l/100 km, CO2 {:.1} g/km",
         c.distance_km,

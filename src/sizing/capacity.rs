@@ -9,6 +9,12 @@
 //!    mass at the pack specific energy added to the vehicle (eq. 11).
 //! 3. The CD+CS test per capacity, and the capacity for a CO2 target by eq. 4 and 5, verified by
 //!    running the test at the estimate and repeating eq. 5 until within 1 g/km.
+//!
+//! The utility-factor curve enters only eq. 1-5, never a simulation: one test per capacity
+//! ([`Tests`]) serves every curve, so sizing under several regulations in one run gives what
+//! separate runs give.
+
+use std::collections::HashMap;
 
 use rayon::prelude::*;
 use serde::Serialize;
@@ -18,9 +24,9 @@ use crate::demand::{Demand, StepKind};
 use crate::powertrain::battery::Battery;
 use crate::powertrain::transmission::Converter;
 use crate::vehicle::Vehicle;
-use crate::wltp::cd_cs::{CdCsError, CdCsTest, run_cd_cs_test};
+use crate::wltp::cd_cs::{CdCsError, CdCsTest, OvcResults, run_cd_cs_test};
 use crate::wltp::ovc::{target_capacity_kwh, target_utility_factor};
-use crate::wltp::utility_factor::{EU_NORM_DISTANCE_KM, distance_for_utility_factor_km};
+use crate::wltp::utility_factor::UtilityFactor;
 
 /// One point of the ICE-only torque locus.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -98,20 +104,25 @@ pub struct CapacityRow {
     pub s_mid: f64,
 }
 
-/// Runs the CD+CS test on `vehicle` with a battery of `capacity_kwh`.
+/// Runs the CD+CS test on `vehicle` with a battery of `capacity_kwh`, weighed under `uf`.
 pub fn evaluate_capacity(
     vehicle: &Vehicle,
     cycle: &Cycle,
     capacity_kwh: f64,
+    uf: &UtilityFactor,
 ) -> Result<(CapacityRow, CdCsTest), CdCsError> {
     let v = vehicle.with_battery(battery_for_capacity(&vehicle.drive.battery, capacity_kwh));
     let mass = v.drive.battery.mass_kg();
     let demand = Demand::new(&v, cycle, mass);
-    let test = run_cd_cs_test(&v, cycle, &demand)?;
-    let r = &test.results;
-    let row = CapacityRow {
+    let test = run_cd_cs_test(&v, cycle, &demand, uf)?;
+    Ok((capacity_row(capacity_kwh, mass, &test.results), test))
+}
+
+/// A capacity's row from its test results.
+fn capacity_row(capacity_kwh: f64, battery_mass_kg: f64, r: &OvcResults) -> CapacityRow {
+    CapacityRow {
         capacity_kwh,
-        battery_mass_kg: mass,
+        battery_mass_kg,
         fc_cs_l_100km: r.fc_cs_l_100km,
         fc_weighted_l_100km: r.fc_weighted_l_100km,
         co2_cs_g_km: r.co2_cs_g_km,
@@ -123,8 +134,68 @@ pub fn evaluate_capacity(
         transition_cycle: r.transition_cycle,
         peak_em_current_a: r.peak_em_current_a,
         s_mid: r.s_mid,
-    };
-    Ok((row, test))
+    }
+}
+
+/// The CD+CS tests of one vehicle on one cycle, each capacity run once and weighed under any
+/// curve after.
+pub struct Tests<'a> {
+    vehicle: &'a Vehicle,
+    cycle: &'a Cycle,
+    /// By the capacity's bits: the battery mass and the test.
+    done: HashMap<u64, (f64, CdCsTest)>,
+}
+
+impl<'a> Tests<'a> {
+    pub fn new(vehicle: &'a Vehicle, cycle: &'a Cycle) -> Self {
+        Self {
+            vehicle,
+            cycle,
+            done: HashMap::new(),
+        }
+    }
+
+    fn run(
+        &mut self,
+        capacity_kwh: f64,
+        uf: &UtilityFactor,
+    ) -> Result<&(f64, CdCsTest), CapacityError> {
+        let key = capacity_kwh.to_bits();
+        if !self.done.contains_key(&key) {
+            let (row, test) = evaluate_capacity(self.vehicle, self.cycle, capacity_kwh, uf)
+                .map_err(|source| CapacityError {
+                    capacity_kwh,
+                    source,
+                })?;
+            self.done.insert(key, (row.battery_mass_kg, test));
+        }
+        Ok(&self.done[&key])
+    }
+
+    /// The row of `capacity_kwh` under `uf`.
+    pub fn row(
+        &mut self,
+        capacity_kwh: f64,
+        uf: &UtilityFactor,
+    ) -> Result<CapacityRow, CapacityError> {
+        let (mass, test) = self.run(capacity_kwh, uf)?;
+        Ok(capacity_row(capacity_kwh, *mass, &test.under(uf).0))
+    }
+
+    /// The whole test of `capacity_kwh` under `uf`.
+    pub fn test(
+        &mut self,
+        capacity_kwh: f64,
+        uf: &UtilityFactor,
+    ) -> Result<CdCsTest, CapacityError> {
+        let (_, test) = self.run(capacity_kwh, uf)?;
+        let (results, phases) = test.under(uf);
+        Ok(CdCsTest {
+            cycles: test.cycles.clone(),
+            phases,
+            results,
+        })
+    }
 }
 
 /// A capacity that could not be evaluated.
@@ -135,23 +206,33 @@ pub struct CapacityError {
     pub source: CdCsError,
 }
 
-/// The sweep of capacities, in parallel; rows in the order given.
+/// The sweep of capacities, in parallel, one test each: `rows[k][j]` is capacity `j` under
+/// curve `k`, in the order given.
 pub fn sweep(
     vehicle: &Vehicle,
     cycle: &Cycle,
     capacities_kwh: &[f64],
-) -> Result<Vec<CapacityRow>, CapacityError> {
-    capacities_kwh
+    curves: &[UtilityFactor],
+) -> Result<Vec<Vec<CapacityRow>>, CapacityError> {
+    let by_capacity: Vec<Vec<CapacityRow>> = capacities_kwh
         .par_iter()
         .map(|&e| {
-            evaluate_capacity(vehicle, cycle, e)
-                .map(|(row, _)| row)
-                .map_err(|source| CapacityError {
-                    capacity_kwh: e,
-                    source,
-                })
+            let (row, test) =
+                evaluate_capacity(vehicle, cycle, e, &curves[0]).map_err(|source| {
+                    CapacityError {
+                        capacity_kwh: e,
+                        source,
+                    }
+                })?;
+            Ok(curves
+                .iter()
+                .map(|uf| capacity_row(e, row.battery_mass_kg, &test.under(uf).0))
+                .collect())
         })
-        .collect()
+        .collect::<Result<_, CapacityError>>()?;
+    Ok((0..curves.len())
+        .map(|k| by_capacity.iter().map(|rows| rows[k].clone()).collect())
+        .collect())
 }
 
 /// The one-shot estimate of eq. 4 and 5 from a tentative capacity's result.
@@ -215,9 +296,10 @@ pub enum TargetError {
     },
 }
 
-/// Eq. 4 then the inverse UF curve then eq. 5: `(phi_Tar, R_CDA,Tar, E_Tar)` for a result,
-/// with E_Tar kept within `[MIN_CAPACITY_KWH, max_kwh]`.
+/// Eq. 4 then the inverse of the curve `uf` then eq. 5: `(phi_Tar, R_CDA,Tar, E_Tar)` for a
+/// result, with E_Tar kept within `[MIN_CAPACITY_KWH, max_kwh]`.
 fn next_capacity(
+    uf: &UtilityFactor,
     capacity_kwh: f64,
     row: &CapacityRow,
     target_g_km: f64,
@@ -232,9 +314,9 @@ fn next_capacity(
             co2_cs_g_km: row.co2_cs_g_km,
         });
     }
-    // Beyond the UF curve's end (800 km): the largest capacity, checked by the caller.
-    let Some(r_tar) = distance_for_utility_factor_km(phi_tar) else {
-        return Ok((phi_tar, EU_NORM_DISTANCE_KM, max_kwh));
+    // Beyond the UF curve's end (d_n): the largest capacity, checked by the caller.
+    let Some(r_tar) = uf.distance_for_km(phi_tar) else {
+        return Ok((phi_tar, uf.max_distance_km(), max_kwh));
     };
     let e_tar =
         target_capacity_kwh(r_tar, row.r_cda_km, capacity_kwh).clamp(MIN_CAPACITY_KWH, max_kwh);
@@ -246,27 +328,17 @@ const MIN_CAPACITY_KWH: f64 = 0.5;
 
 const MAX_ITERATIONS: usize = 12;
 
-/// Sizes the capacity for `target_g_km` from `tentative_kwh`, never above `max_kwh`.
-pub fn size_for_target(
-    vehicle: &Vehicle,
-    cycle: &Cycle,
+/// The one-shot estimate of eq. 4 and 5 under the curve `uf` from the test of
+/// `tentative_kwh`, with that test's row.
+pub fn estimate(
+    tests: &mut Tests,
+    uf: &UtilityFactor,
     tentative_kwh: f64,
     target_g_km: f64,
     max_kwh: f64,
-) -> Result<TargetSizing, TargetError> {
-    let eval = |e: f64| {
-        evaluate_capacity(vehicle, cycle, e).map_err(|source| CapacityError {
-            capacity_kwh: e,
-            source,
-        })
-    };
-    let (first, first_test) = eval(tentative_kwh)?;
-    let unreachable = |best_g_km: f64| TargetError::Unreachable {
-        target_g_km,
-        max_kwh,
-        best_g_km,
-    };
-    let (phi_tar, r_tar, e_tar) = next_capacity(tentative_kwh, &first, target_g_km, max_kwh)?;
+) -> Result<(Estimate, CapacityRow), TargetError> {
+    let first = tests.row(tentative_kwh, uf)?;
+    let (phi_tar, r_tar, e_tar) = next_capacity(uf, tentative_kwh, &first, target_g_km, max_kwh)?;
     let estimate = Estimate {
         capacity_tentative_kwh: tentative_kwh,
         co2_result_g_km: first.co2_weighted_g_km,
@@ -275,6 +347,25 @@ pub fn size_for_target(
         utility_factor_target: phi_tar,
         r_cda_target_km: r_tar,
         capacity_target_kwh: e_tar,
+    };
+    Ok((estimate, first))
+}
+
+/// Sizes the capacity for `target_g_km` under the curve `uf` from `tentative_kwh`, never above
+/// `max_kwh`, on the tests of `tests`.
+pub fn size_for_target(
+    tests: &mut Tests,
+    uf: &UtilityFactor,
+    tentative_kwh: f64,
+    target_g_km: f64,
+    max_kwh: f64,
+) -> Result<TargetSizing, TargetError> {
+    let (estimate, first) = estimate(tests, uf, tentative_kwh, target_g_km, max_kwh)?;
+    let e_tar = estimate.capacity_target_kwh;
+    let unreachable = |best_g_km: f64| TargetError::Unreachable {
+        target_g_km,
+        max_kwh,
+        best_g_km,
     };
     let iteration = |row: &CapacityRow| Iteration {
         capacity_kwh: row.capacity_kwh,
@@ -287,26 +378,26 @@ pub fn size_for_target(
         return Ok(TargetSizing {
             estimate,
             iterations,
+            test: tests.test(tentative_kwh, uf)?,
             row: first,
-            test: first_test,
         });
     }
     let mut e = e_tar;
     for _ in 0..MAX_ITERATIONS {
-        let (row, test) = eval(e)?;
+        let row = tests.row(e, uf)?;
         iterations.push(iteration(&row));
         if (row.co2_weighted_g_km - target_g_km).abs() <= 1.0 {
             return Ok(TargetSizing {
                 estimate,
                 iterations,
+                test: tests.test(e, uf)?,
                 row,
-                test,
             });
         }
         if e >= max_kwh && row.co2_weighted_g_km > target_g_km {
             return Err(unreachable(row.co2_weighted_g_km));
         }
-        e = next_capacity(e, &row, target_g_km, max_kwh)?.2;
+        e = next_capacity(uf, e, &row, target_g_km, max_kwh)?.2;
     }
     let last = iterations.last().expect("at least one iteration");
     Err(TargetError::NoConvergence {

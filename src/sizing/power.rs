@@ -323,7 +323,7 @@ pub mod validation {
     use crate::sim::{Manager, Options, Run, Start, simulate};
     use crate::sizing::pack::{PackDesign, design_pack};
     use crate::vehicle::Vehicle;
-    use crate::wltp::charge_sustaining::{CsCheck, TuneError, tune_s};
+    use crate::wltp::charge_sustaining::{CsCheck, TuneError, balance_fraction, tune_s};
 
     /// An EM of `max_power_w` and `base_speed_rad_s` from the vehicle's EM design, the battery
     /// its currents need, and the vehicle that carries both.
@@ -469,7 +469,7 @@ pub mod validation {
             |s| run_at(s, false),
             v.drive.ecms.s_search_min,
             v.drive.ecms.s_search_max,
-            phases,
+            balance_fraction(cycle),
         )
         .map_err(tune_err)?;
         let run = run_at(tuned.s, true).map_err(|e| tune_err(TuneError::Miss(e)))?;
@@ -504,7 +504,7 @@ pub mod validation {
                 base_speed_rad_s,
             ),
             soc_peak_to_peak: (hi.max(soc) - lo.min(soc)).max(0.0),
-            charge_sustaining: CsCheck::of_run(&run, &demand, phases),
+            charge_sustaining: CsCheck::of_run(&run, &demand, cycle),
         };
         Ok(Validated { row, run, design })
     }

@@ -8,9 +8,9 @@
 
 use serde::Serialize;
 
-use super::charge_sustaining::{CsCheck, tune_s};
+use super::charge_sustaining::{CsCheck, balance_fraction, tune_s};
 use super::ovc::{charge_depleting_range_km, equivalent_all_electric_range_km, weighted_value};
-use super::utility_factor::{phase_utility_factors, utility_factor};
+use super::utility_factor::UtilityFactor;
 use crate::cycle::Cycle;
 use crate::demand::Demand;
 use crate::ems::equivalence::{Level, SPolicy};
@@ -66,8 +66,71 @@ pub struct OvcResults {
 pub struct CdCsTest {
     /// Cycles 1..=n+1 with their traces.
     pub cycles: Vec<Run>,
+    /// The phases of every cycle, with their UF_j under the test's curve.
     pub phases: Vec<PhaseResult>,
+    /// The results under the test's curve.
     pub results: OvcResults,
+}
+
+impl CdCsTest {
+    /// The results and phases under another utility-factor curve: the runs are the same, and the
+    /// curve enters only eq. 1 and 2 (and phi(R_CDA)).
+    pub fn under(&self, uf: &UtilityFactor) -> (OvcResults, Vec<PhaseResult>) {
+        let n = self.results.transition_cycle;
+        let cd: Vec<&PhaseResult> = self.phases.iter().filter(|p| p.cycle <= n).collect();
+        let column = |f: fn(&PhaseResult) -> f64| cd.iter().map(|p| f(p)).collect::<Vec<_>>();
+        let r = &self.results;
+        let w = weigh(
+            uf,
+            &column(|p| p.distance_km),
+            &column(|p| p.co2_g_km),
+            &column(|p| p.fuel_l_100km),
+            (r.co2_cs_g_km, r.fc_cs_l_100km),
+            r.r_cda_km,
+        );
+        let mut phases = self.phases.clone();
+        for (p, u) in phases
+            .iter_mut()
+            .zip(w.phase_factors.iter().chain(std::iter::repeat(&0.0)))
+        {
+            p.utility_factor = *u;
+        }
+        let results = OvcResults {
+            co2_weighted_g_km: w.co2_g_km,
+            fc_weighted_l_100km: w.fc_l_100km,
+            utility_factor_r_cda: w.at_r_cda,
+            utility_factor_sum: w.phase_factors.iter().sum(),
+            ..r.clone()
+        };
+        (results, phases)
+    }
+}
+
+/// Eq. 2 and eq. 1 under one curve.
+struct Weighted {
+    /// UF_j of the charge-depleting phases (cycles 1..n).
+    phase_factors: Vec<f64>,
+    co2_g_km: f64,
+    fc_l_100km: f64,
+    /// phi(R_CDA).
+    at_r_cda: f64,
+}
+
+fn weigh(
+    uf: &UtilityFactor,
+    cd_phase_km: &[f64],
+    cd_phase_co2_g_km: &[f64],
+    cd_phase_fc_l_100km: &[f64],
+    (co2_cs_g_km, fc_cs_l_100km): (f64, f64),
+    r_cda_km: f64,
+) -> Weighted {
+    let phase_factors = uf.phase_factors(cd_phase_km);
+    Weighted {
+        co2_g_km: weighted_value(&phase_factors, cd_phase_co2_g_km, co2_cs_g_km),
+        fc_l_100km: weighted_value(&phase_factors, cd_phase_fc_l_100km, fc_cs_l_100km),
+        at_r_cda: uf.value(r_cda_km),
+        phase_factors,
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -82,7 +145,8 @@ pub enum CdCsError {
     Tune(String),
 }
 
-/// Runs the test on `vehicle` over consecutive `cycle`s with the demand for its mass.
+/// Runs the test on `vehicle` over consecutive `cycle`s with the demand for its mass, and
+/// weighs it under the curve `uf`.
 ///
 /// Charge-depleting cycles are driven from the spec's initial SoC until the SoC reaches the
 /// S_mid band (soc_max_1, the paper's 25 %); the cycle in which it does is the transition cycle
@@ -93,6 +157,7 @@ pub fn run_cd_cs_test(
     vehicle: &Vehicle,
     cycle: &Cycle,
     demand: &Demand,
+    uf: &UtilityFactor,
 ) -> Result<CdCsTest, CdCsError> {
     let drive = &vehicle.drive;
     let phases = cycle.phases.len();
@@ -140,7 +205,7 @@ pub fn run_cd_cs_test(
         |s| pair(s).map(|(_, c)| c),
         drive.ecms.s_search_min,
         drive.ecms.s_search_max,
-        phases,
+        balance_fraction(cycle),
     )
     .map_err(|e| match e {
         super::charge_sustaining::TuneError::Miss(m) => CdCsError::Miss(m),
@@ -150,7 +215,8 @@ pub fn run_cd_cs_test(
     let (transition, confirmation) = pair(s_mid)?;
     cycles.push(transition);
     cycles.push(confirmation);
-    let (results, phase_results) = evaluate(vehicle, cycle, demand, &cycles, s_mid, evaluations);
+    let (results, phase_results) =
+        evaluate(vehicle, cycle, demand, &cycles, (s_mid, evaluations), uf);
     Ok(CdCsTest {
         cycles,
         phases: phase_results,
@@ -171,8 +237,8 @@ fn evaluate(
     cycle: &Cycle,
     demand: &Demand,
     cycles: &[Run],
-    s_mid: f64,
-    evaluations: usize,
+    (s_mid, evaluations): (f64, usize),
+    uf: &UtilityFactor,
 ) -> (OvcResults, Vec<PhaseResult>) {
     let fuel = &vehicle.engine.fuel;
     let km = |m: f64| m / 1000.0;
@@ -200,7 +266,6 @@ fn evaluate(
         .iter()
         .flat_map(|r| r.phases.iter().map(|t| km(t.distance_m)))
         .collect();
-    let ufs = phase_utility_factors(&cd_phase_km);
     let cd_phase_co2: Vec<f64> = cd.iter().flat_map(|r| r.phases.iter().map(co2)).collect();
     let cd_phase_fc: Vec<f64> = cd.iter().flat_map(|r| r.phases.iter().map(fc)).collect();
     // eq. 3
@@ -243,6 +308,15 @@ fn evaluate(
             (v_nom - (v_nom * v_nom - 4.0 * r * p).max(0.0).sqrt()) / (2.0 * r)
         })
         .fold(0.0, f64::max);
+    let w = weigh(
+        uf,
+        &cd_phase_km,
+        &cd_phase_co2,
+        &cd_phase_fc,
+        (co2_cs, fc_cs),
+        r_cda,
+    );
+    let ufs = &w.phase_factors;
     let mut phases = Vec::new();
     let mut k = 0;
     for (c, run) in cycles.iter().enumerate() {
@@ -266,19 +340,19 @@ fn evaluate(
         s_tuner_evaluations: evaluations,
         co2_cs_g_km: co2_cs,
         fc_cs_l_100km: fc_cs,
-        co2_weighted_g_km: weighted_value(&ufs, &cd_phase_co2, co2_cs),
-        fc_weighted_l_100km: weighted_value(&ufs, &cd_phase_fc, fc_cs),
+        co2_weighted_g_km: w.co2_g_km,
+        fc_weighted_l_100km: w.fc_l_100km,
         r_cda_km: r_cda,
         r_cdc_km: r_cdc,
         eaer_km: equivalent_all_electric_range_km(co2_cs, co2(&cd_totals), r_cdc),
-        utility_factor_r_cda: utility_factor(r_cda),
+        utility_factor_r_cda: w.at_r_cda,
         utility_factor_sum: ufs.iter().sum(),
         peak_em_current_a,
         electric_energy_cd_wh: cd_totals.ress_energy_change_wh,
         confirmation: CsCheck::new(
             &confirmation.totals,
             demand.cycle_energy_j(),
-            cycle.phases.len(),
+            balance_fraction(cycle),
         ),
     };
     (results, phases)

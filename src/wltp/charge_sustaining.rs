@@ -3,23 +3,28 @@
 //!
 //! - Break-off criterion: the relative electric energy change |Delta E_REESS| / E_cycle < 4 %.
 //! - Balance: no correction is needed when |Delta E_REESS| is at most 0.5 % of the fuel energy
-//!   (4-phase WLTC; 1 % for 3 phases, 1.5 % for 2 phases).
+//!   (4-phase WLTC; 1 % for the 3-phase Low + Medium + High cycle, 1.5 % for Low + Medium). The
+//!   allowance follows the cycle driven ([`balance_fraction`]), not its count of phases.
 //!
 //! The search ([`tune_s`]) looks for the `s` at which the battery stops depleting: the battery
 //! energy change rises with `s` (a dearer electricity charges more), by steps where the ECMS
 //! changes its choices.
 
+use crate::cycle::{Cycle, Standard};
 use crate::demand::Demand;
 use crate::sim::{Run, Totals, TraceMiss};
 
 /// The break-off criterion's limit on |Delta E_REESS| / E_cycle.
 pub const BREAK_OFF_FRACTION: f64 = 0.04;
 
-/// The balance allowance as a fraction of the fuel energy, for a cycle of `phases` phases.
-pub fn balance_fraction(phases: usize) -> f64 {
-    match phases {
-        0..=2 => 0.015,
-        3 => 0.01,
+/// The balance allowance as a fraction of the fuel energy for the cycle driven: 1.5 % for the
+/// WLTC class 1 (Low + Medium + Low: a Low + Medium cycle), 0.5 % for the 4-phase WLTC classes 2
+/// and 3. The 1 % of the 3-phase Low + Medium + High cycle belongs to no built-in. A cycle on
+/// which the WLTP does not define the criterion (NEDC, US cycles, a file) gets the strictest,
+/// 0.5 %, whatever its phases.
+pub fn balance_fraction(cycle: &Cycle) -> f64 {
+    match cycle.standard {
+        Some(Standard::WltcClass1) => 0.015,
         _ => 0.005,
     }
 }
@@ -42,13 +47,13 @@ pub struct CsCheck {
 }
 
 impl CsCheck {
-    pub fn new(totals: &Totals, cycle_energy_j: f64, phases: usize) -> Self {
+    /// The check of a run's totals against a balance allowance of `limit` of the fuel energy.
+    pub fn new(totals: &Totals, cycle_energy_j: f64, limit: f64) -> Self {
         let change = totals.ress_energy_change_wh;
         let fuel_wh = totals.fuel_energy_j / 3600.0;
         let cycle_wh = cycle_energy_j / 3600.0;
         let change_to_fuel = (fuel_wh > 0.0).then(|| change.abs() / fuel_wh);
         let change_to_cycle = (cycle_wh > 0.0).then(|| change.abs() / cycle_wh);
-        let limit = balance_fraction(phases);
         CsCheck {
             ress_energy_change_wh: change,
             fuel_energy_wh: fuel_wh,
@@ -62,8 +67,12 @@ impl CsCheck {
         }
     }
 
-    pub fn of_run(run: &Run, demand: &Demand, phases: usize) -> Self {
-        Self::new(&run.totals, demand.cycle_energy_j(), phases)
+    pub fn of_run(run: &Run, demand: &Demand, cycle: &Cycle) -> Self {
+        Self::new(
+            &run.totals,
+            demand.cycle_energy_j(),
+            balance_fraction(cycle),
+        )
     }
 }
 
@@ -105,8 +114,8 @@ const SCAN_POINTS: usize = 9;
 /// Bisection stops when the bracket is this narrow, relative to `s`.
 const RELATIVE_WIDTH: f64 = 1e-3;
 
-/// Finds the `s` in `[s_min, s_max]` that sustains charge for `run_at(s)`; `phases` sets the
-/// balance allowance.
+/// Finds the `s` in `[s_min, s_max]` that sustains charge for `run_at(s)` within a balance
+/// allowance of `limit` of the fuel energy ([`balance_fraction`]).
 ///
 /// A geometric scan of the range looks for the first `s` at which the battery energy change
 /// turns from negative to non-negative, preferring a pair of runs held at that one `s` all
@@ -119,9 +128,8 @@ pub fn tune_s(
     mut run_at: impl FnMut(f64) -> Result<Run, TraceMiss>,
     s_min: f64,
     s_max: f64,
-    phases: usize,
+    limit: f64,
 ) -> Result<Tuned, TuneError> {
-    let limit = balance_fraction(phases);
     let mut evaluations = 0;
     let mut eval = |s: f64| -> Result<Point, TraceMiss> {
         evaluations += 1;
@@ -225,4 +233,28 @@ struct Point {
     balanced: bool,
     held: bool,
     run: Run,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_balance_allowance_follows_the_cycle_not_its_phase_count() {
+        // GTR 15 (REFERENCE.md): 1.5 % for Low + Medium, 0.5 % for the 4-phase WLTC. Class 1
+        // has three phases (Low, Medium, Low) but is a Low + Medium cycle; the NEDC has two.
+        let by_name = |name: &str| balance_fraction(&Cycle::load(name).unwrap());
+        assert_eq!(by_name("wltc_class1"), 0.015);
+        assert_eq!(Cycle::load("wltc_class1").unwrap().phases.len(), 3);
+        for name in ["wltc_class2", "wltc_class3a", "wltc_class3b"] {
+            assert_eq!(by_name(name), 0.005, "{name}");
+        }
+        for name in ["nedc", "udds", "ftp75", "hwfet"] {
+            assert_eq!(by_name(name), 0.005, "{name}");
+        }
+        let two_phases =
+            Cycle::parse_csv("f", "time_s,speed_kmh,phase\n0,0,a\n1,5,a\n2,0,b\n").unwrap();
+        assert_eq!(two_phases.phases.len(), 2);
+        assert_eq!(balance_fraction(&two_phases), 0.005);
+    }
 }

@@ -94,8 +94,9 @@ fn sweep_rows_follow_table_4_trends() {
     assert!(co2.windows(2).all(|w| w[1] < w[0]), "{co2:?}");
     assert!(num(get(s, "range_fit_km_per_kwh.r_squared")) >= 0.99);
     // The cumulative UF is phi(R_CDA) of REFERENCE.md's curve.
+    let eu_2017 = hevsize::wltp::utility_factor::UtilityFactor::eu_2017();
     for r in rows {
-        let phi = hevsize::wltp::utility_factor::utility_factor(num(&r["r_cda_km"]));
+        let phi = eu_2017.value(num(&r["r_cda_km"]));
         assert!((num(&r["utility_factor_r_cda"]) - phi).abs() < 1e-12);
     }
 }

@@ -30,9 +30,7 @@ use hevsize::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
 use hevsize::sizing::power::{BrakingPoint, recovered_energy_share};
 use hevsize::table::{Table1, Table2};
 use hevsize::vehicle::{Auxiliary, EcmsSettings, Vehicle};
-use hevsize::wltp::utility_factor::{
-    EU_NORM_DISTANCE_KM, distance_for_utility_factor_km, utility_factor,
-};
+use hevsize::wltp::utility_factor::{BUILT_IN, UtilityFactor};
 
 /// Cases for the cheap properties.
 const CASES: u32 = 64;
@@ -699,29 +697,39 @@ proptest! {
 
     #[test]
     fn utility_factor_is_monotonic(
-        mut ds in prop::collection::vec(
-            prop_oneof![0.0..=EU_NORM_DISTANCE_KM, 700.0..=EU_NORM_DISTANCE_KM, 0.0..5.0f64],
+        curve in 0usize..BUILT_IN.len(),
+        mut fractions in prop::collection::vec(
+            prop_oneof![0.0..=1.0f64, 0.875..=1.0f64, 0.0..0.00625f64],
             2..40,
         ),
     ) {
-        ds.sort_by(f64::total_cmp);
-        for pair in ds.windows(2) {
-            let (a, b) = (utility_factor(pair[0]), utility_factor(pair[1]));
-            prop_assert!(a <= b, "UF({}) = {a} > UF({}) = {b}", pair[0], pair[1]);
+        let (name, d_n) = BUILT_IN[curve];
+        let uf = UtilityFactor::resolve(name).unwrap();
+        fractions.sort_by(f64::total_cmp);
+        for pair in fractions.windows(2) {
+            let (da, db) = (pair[0] * d_n, pair[1] * d_n);
+            let (a, b) = (uf.value(da), uf.value(db));
+            prop_assert!(a <= b, "{name}: UF({da}) = {a} > UF({db}) = {b}");
             prop_assert!((0.0..=1.0).contains(&a));
         }
     }
 
     #[test]
-    fn utility_factor_inverse_is_its_inverse(d in 0.0..=EU_NORM_DISTANCE_KM) {
-        let phi = utility_factor(d);
-        let back = distance_for_utility_factor_km(phi);
-        prop_assert!(back.is_some(), "no inverse for UF({d}) = {phi}");
+    fn utility_factor_inverse_is_its_inverse(
+        curve in 0usize..BUILT_IN.len(),
+        fraction in 0.0..=1.0f64,
+    ) {
+        let (name, d_n) = BUILT_IN[curve];
+        let uf = UtilityFactor::resolve(name).unwrap();
+        let d = fraction * d_n;
+        let phi = uf.value(d);
+        let back = uf.distance_for_km(phi);
+        prop_assert!(back.is_some(), "{name}: no inverse for UF({d}) = {phi}");
         let back = back.unwrap();
         // The inverse is exact in UF; in distance it is as good as the curve's slope allows.
         prop_assert!(
-            (utility_factor(back) - phi).abs() <= 1e-12,
-            "UF(inverse(UF({d}))) = {} vs {phi}", utility_factor(back)
+            (uf.value(back) - phi).abs() <= 1e-12,
+            "{name}: UF(inverse(UF({d}))) = {} vs {phi}", uf.value(back)
         );
         prop_assert!((back - d).abs() <= 1e-6 * d.max(1.0), "inverse(UF({d})) = {back}");
     }
