@@ -21,7 +21,7 @@ pub struct Cli {
 pub enum Command {
     /// Drive a vehicle over a cycle and report the trace and its totals.
     Simulate(SimulateArgs),
-    /// Check a vehicle spec and print what was understood.
+    /// Check a vehicle spec (and a cycle with --cycle) and print what was understood.
     Validate(ValidateArgs),
     /// Power-based sizing of a mild hybrid (paper Figure 3): the EM from the braking energy it
     /// recovers (eq. 13), the battery from its peak currents (eq. 15-16) and C-rates, checked by
@@ -99,6 +99,9 @@ pub struct ValidateArgs {
     /// The vehicle spec (TOML).
     #[arg(long, value_name = "FILE")]
     pub vehicle: PathBuf,
+    /// Also check a drive cycle (a built-in name or a CSV file) and print its figures.
+    #[arg(long, value_name = "NAME|PATH")]
+    pub cycle: Option<String>,
 }
 
 #[derive(Debug, Args)]

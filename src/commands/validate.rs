@@ -1,5 +1,6 @@
 //! `hevsize validate`: check a spec and print what was understood.
 
+use hevsize::cycle::Cycle;
 use hevsize::powertrain::RPM_TO_RAD_S;
 
 use super::Failure;
@@ -7,6 +8,7 @@ use crate::cli::ValidateArgs;
 
 pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
     let v = hevsize::spec::load(&args.vehicle)?;
+    let cycle = args.cycle.as_deref().map(Cycle::load).transpose()?;
     let (b, m, e) = (&v.drive.battery, &v.drive.motor, &v.engine);
     let (max_power_w, peak_engine) = e.rated_points();
     let max_power_kw = max_power_w / 1e3;
@@ -56,5 +58,18 @@ pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
         v.drive.ecms.torque_grid_points,
         v.drive.ecms.policy
     );
+    if let Some(c) = cycle {
+        let km = c.distance_m() / 1000.0;
+        let phases: Vec<&str> = c.phases.iter().map(|p| p.name.as_str()).collect();
+        outln!(
+            "  cycle      {}: {:.0} s, {:.4} km, max {:.1} km/h, mean {:.1} km/h, phases {}",
+            c.name,
+            c.duration_s(),
+            km,
+            c.max_speed_m_s() * 3.6,
+            km / (c.duration_s() / 3600.0),
+            phases.join(", ")
+        );
+    }
     Ok(())
 }

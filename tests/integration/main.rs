@@ -2,10 +2,12 @@
 
 mod bad_input;
 mod capacity;
+mod cycles;
 mod power;
 mod properties;
 mod scale;
 mod simulate;
+mod utility_factor;
 
 /// Asserts that two report directories hold the same `files` files, byte for byte.
 pub fn assert_same_reports(a: &std::path::Path, b: &std::path::Path, files: usize) {
