@@ -187,18 +187,15 @@ impl UtilityFactor {
             return None;
         }
         let (mut lo, mut hi) = (0.0, end);
-        for _ in 0..200 {
+        for _ in 0..100 {
             let mid = 0.5 * (lo + hi);
             if self.value(mid) < phi {
                 lo = mid
             } else {
                 hi = mid
             }
-            if hi - lo <= f64::EPSILON * end {
-                break;
-            }
         }
-        Some(hi)
+        Some(0.5 * (lo + hi))
     }
 
     /// Paper eq. 2: phase-specific factors UF_j = phi(d_1 + ... + d_j) - sum_{l<j} UF_l for the
