@@ -9,7 +9,7 @@
 //! - eq. 8-10, ECMS: [`ems::ecms`]
 //! - eq. 11, road load: [`powertrain::road::Body::tractive_force_n`]
 //! - eq. 1, 3, 4, 5, WLTP weighting, range and targets: [`wltp::ovc`]
-//! - eq. 2, phase utility factors: [`wltp::utility_factor::phase_utility_factors`]
+//! - eq. 2, phase utility factors: [`wltp::utility_factor::UtilityFactor::phase_factors`]
 //! - eq. 13, recovered braking power: [`sizing::power::recoverable_power_w`]
 //! - eq. 14-16, battery currents: [`sizing::power::traction_current_a`],
 //!   [`sizing::power::braking_current_a`]

@@ -207,7 +207,7 @@ pub struct CapacityError {
 }
 
 /// The sweep of capacities, in parallel, one test each: `rows[k][j]` is capacity `j` under
-/// curve `k`, in the order given.
+/// curve `k` (at least one curve), in the order given.
 pub fn sweep(
     vehicle: &Vehicle,
     cycle: &Cycle,
