@@ -34,6 +34,7 @@ fn main() -> ExitCode {
         cli::Command::Simulate(a) => a.common.json,
         cli::Command::Power(a) => a.common.json,
         cli::Command::Capacity(a) => a.common.json,
+        cli::Command::Cycles(a) => a.json,
         cli::Command::Validate(_) => false,
     };
     let result = match &cli.command {
@@ -41,6 +42,7 @@ fn main() -> ExitCode {
         cli::Command::Validate(a) => commands::validate::run(a),
         cli::Command::Power(a) => commands::power::run(a),
         cli::Command::Capacity(a) => commands::capacity::run(a),
+        cli::Command::Cycles(a) => commands::cycles::run(a),
     };
     match result.and_then(|()| stdout::finish().map_err(Failure::Output)) {
         Ok(()) => ExitCode::SUCCESS,

@@ -176,8 +176,9 @@ fn sweep_rows_follow_table_4_trends() {
     assert!(co2.windows(2).all(|w| w[1] < w[0]), "{co2:?}");
     assert!(num(get(s, "range_fit_km_per_kwh.r_squared")) >= 0.99);
     // The cumulative UF is phi(R_CDA) of REFERENCE.md's curve.
+    let eu_2017 = hevsize::wltp::utility_factor::UtilityFactor::eu_2017();
     for r in rows {
-        let phi = hevsize::wltp::utility_factor::utility_factor(num(&r["r_cda_km"]));
+        let phi = eu_2017.value(num(&r["r_cda_km"]));
         assert!((num(&r["utility_factor_r_cda"]) - phi).abs() < 1e-12);
     }
 }
@@ -291,8 +292,9 @@ fn a_sweep_point_keeps_no_trace_and_gives_the_same_row() {
     use hevsize::sizing::capacity::evaluate_capacity;
     let v = hevsize::spec::load(&vehicle()).unwrap();
     let cycle = Cycle::wltc_class3b();
-    let (row_quick, quick) = evaluate_capacity(&v, &cycle, 10.0, false).unwrap();
-    let (row_traced, traced) = evaluate_capacity(&v, &cycle, 10.0, true).unwrap();
+    let uf = hevsize::wltp::utility_factor::UtilityFactor::eu_2017();
+    let (row_quick, quick) = evaluate_capacity(&v, &cycle, 10.0, &uf, false).unwrap();
+    let (row_traced, traced) = evaluate_capacity(&v, &cycle, 10.0, &uf, true).unwrap();
     assert_eq!(row_quick, row_traced);
     assert_eq!(quick.results, traced.results);
     assert!(quick.cycles.len() >= 2);

@@ -2,6 +2,7 @@
 
 mod bad_input;
 mod capacity;
+mod cycles;
 mod flags;
 mod fuel_map_csv;
 mod golden;
@@ -15,6 +16,7 @@ mod scale;
 mod simulate;
 mod soc_window;
 mod spec_mutations;
+mod utility_factor;
 mod validation_doc;
 
 /// Asserts that two report directories hold the same `files` files, byte for byte, besides the
