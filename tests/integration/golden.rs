@@ -13,15 +13,32 @@ use assert_cmd::Command;
 
 /// The runs: a name and the arguments after `hevsize`.
 const RUNS: [(&str, &[&str]); 4] = [
-    ("capacity_phev", &["capacity", "--vehicle", "vehicles/p2_phev.toml"]),
-    ("power_mhev", &["power", "--vehicle", "vehicles/p2_mhev.toml"]),
+    (
+        "capacity_phev",
+        &["capacity", "--vehicle", "vehicles/p2_phev.toml"],
+    ),
+    (
+        "power_mhev",
+        &["power", "--vehicle", "vehicles/p2_mhev.toml"],
+    ),
     (
         "simulate_mhev_tuned",
-        &["simulate", "--vehicle", "vehicles/p2_mhev.toml", "--tune-cs"],
+        &[
+            "simulate",
+            "--vehicle",
+            "vehicles/p2_mhev.toml",
+            "--tune-cs",
+        ],
     ),
     (
         "simulate_phev_ice_only",
-        &["simulate", "--vehicle", "vehicles/p2_phev.toml", "--ems", "ice-only"],
+        &[
+            "simulate",
+            "--vehicle",
+            "vehicles/p2_phev.toml",
+            "--ems",
+            "ice-only",
+        ],
     ),
 ];
 

@@ -1,0 +1,85 @@
+//! `[battery]` and `[battery.cell]`: the cell, the pack in one of its two forms, the SoC window
+//! and the current limits.
+
+use super::bounds::{
+    C_RATE, CELL_CAPACITY_AH, CELL_RESISTANCE_MOHM, CELL_VOLTAGE_V, CELLS_IN_PARALLEL,
+    CELLS_IN_SERIES, OCV_BETA, PACK_CAPACITY_KWH, PACK_VOLTAGE_V, SOC_MIN, SPECIFIC_ENERGY_WH_KG,
+};
+use super::error::SpecError;
+use super::locate::Ctx;
+use super::schema::BatterySpec;
+use crate::powertrain::battery::{Battery, Cell};
+
+pub(super) fn build(c: &Ctx, b: &BatterySpec) -> Result<Battery, SpecError> {
+    let cs = &b.cell;
+    let f = |name: &str| format!("battery.cell.{name}");
+    let cell = Cell {
+        capacity_ah: c.range(&f("capacity_ah"), cs.capacity_ah, CELL_CAPACITY_AH)?,
+        nominal_voltage_v: c.range(
+            &f("nominal_voltage_v"),
+            cs.nominal_voltage_v,
+            CELL_VOLTAGE_V,
+        )?,
+        full_voltage_v: c.range(&f("full_voltage_v"), cs.full_voltage_v, CELL_VOLTAGE_V)?,
+        ocv_beta: c.range(&f("ocv_beta"), cs.ocv_beta, OCV_BETA)?,
+        discharge_resistance_ohm: c.range(
+            &f("discharge_resistance_mohm"),
+            cs.discharge_resistance_mohm,
+            CELL_RESISTANCE_MOHM,
+        )? * 1e-3,
+        charge_resistance_ohm: c.range(
+            &f("charge_resistance_mohm"),
+            cs.charge_resistance_mohm,
+            CELL_RESISTANCE_MOHM,
+        )? * 1e-3,
+    };
+    let (series, parallel) = match (
+        b.cells_in_series,
+        b.cells_in_parallel,
+        b.pack_voltage_v,
+        b.pack_capacity_kwh,
+    ) {
+        (Some(s), Some(p), None, None) => {
+            let series = c.whole("battery.cells_in_series", s, CELLS_IN_SERIES)?;
+            let parallel = c.range("battery.cells_in_parallel", p, CELLS_IN_PARALLEL)?;
+            (series as u32, parallel)
+        }
+        (None, None, Some(v), Some(e)) => {
+            let series = Battery::series_for_voltage(
+                &cell,
+                c.range("battery.pack_voltage_v", v, PACK_VOLTAGE_V)?,
+            );
+            let kwh = c.range("battery.pack_capacity_kwh", e, PACK_CAPACITY_KWH)?;
+            (
+                series,
+                kwh * 1e3 / (f64::from(series) * cell.nominal_voltage_v * cell.capacity_ah),
+            )
+        }
+        _ => {
+            return Err(c.err("battery", "give either `cells_in_series` and `cells_in_parallel`, or `pack_voltage_v` and `pack_capacity_kwh`"));
+        }
+    };
+    let soc_min = c.range("battery.soc_min", b.soc_min, SOC_MIN)?;
+    let soc_max = b.soc_max;
+    c.check(
+        soc_max > soc_min && soc_max <= 1.0,
+        "battery.soc_max",
+        soc_max,
+        &format!("in (soc_min = {soc_min}, 1]"),
+    )?;
+    let c_rate = |name: &str, v: f64| c.range(&format!("battery.{name}"), v, C_RATE);
+    Ok(Battery {
+        cell,
+        cells_in_series: series,
+        cells_in_parallel: parallel,
+        soc_min,
+        soc_max,
+        max_discharge_c_rate: c_rate("max_discharge_c_rate", b.max_discharge_c_rate)?,
+        max_charge_c_rate: c_rate("max_charge_c_rate", b.max_charge_c_rate)?,
+        specific_energy_wh_kg: c.range(
+            "battery.specific_energy_wh_kg",
+            b.specific_energy_wh_kg,
+            SPECIFIC_ENERGY_WH_KG,
+        )?,
+    })
+}

@@ -1,0 +1,111 @@
+//! A fuel map in a CSV file beside the spec, read with the byte ranges of its cells so that an
+//! error gives the CSV's line and column.
+
+use std::ops::Range;
+use std::path::Path;
+
+use super::error::SpecError;
+use super::fuel_map::{MapInput, MapSource};
+use super::locate::Ctx;
+
+/// Byte ranges of the comma-separated cells of `text[line]`, each without its blanks.
+fn cells(text: &str, line: &Range<usize>) -> Vec<Range<usize>> {
+    let mut from = line.start;
+    text[line.clone()]
+        .split(',')
+        .map(|cell| {
+            let start = from + (cell.len() - cell.trim_start().len());
+            from += cell.len() + 1;
+            start..start + cell.trim().len()
+        })
+        .collect()
+}
+
+/// A fuel map CSV: `#` comments, a header `speed_rpm,<torque 1>,<torque 2>,...` (N m), then one
+/// row per speed (rpm) of fuel flows (g/s); a UTF-8 byte-order mark first is allowed. The path
+/// is relative to the spec file. Errors give the CSV's file, line and column.
+pub(super) fn read(c: &Ctx, name: &str) -> Result<MapInput, SpecError> {
+    let path = c.file.parent().unwrap_or(Path::new(".")).join(name);
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        c.err(
+            "engine.fuel_map.csv",
+            format!("cannot read {}: {e}", path.display()),
+        )
+    })?;
+    let bad = |span: Range<usize>, message: String| SpecError {
+        file: path.clone(),
+        text: text.clone(),
+        span: Some(span),
+        field: "engine.fuel_map.csv".to_string(),
+        message,
+    };
+    // Lines without their ends, leaving out comments and blank lines.
+    let start = if text.starts_with('\u{feff}') {
+        '\u{feff}'.len_utf8()
+    } else {
+        0
+    };
+    let mut lines = Vec::new();
+    let mut offset = start;
+    for line in text[start..].split_inclusive('\n') {
+        let content = line.trim_end_matches(['\n', '\r']);
+        let trimmed = content.trim();
+        if !trimmed.is_empty() && !trimmed.starts_with('#') {
+            lines.push(offset..offset + content.len());
+        }
+        offset += line.len();
+    }
+    let Some(header_line) = lines.first() else {
+        return Err(bad(
+            start..start,
+            "empty file: expected a header `speed_rpm,<torques>`".into(),
+        ));
+    };
+    let header = cells(&text, header_line);
+    if text[header[0].clone()] != *"speed_rpm" {
+        return Err(bad(
+            header[0].clone(),
+            "the header must start with `speed_rpm`".into(),
+        ));
+    }
+    let number = |span: &Range<usize>| {
+        let s = &text[span.clone()];
+        s.parse::<f64>()
+            .map_err(|_| bad(span.clone(), format!("`{s}` is not a number")))
+    };
+    let torque_nm = header[1..]
+        .iter()
+        .map(number)
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut speed_rpm = Vec::new();
+    let mut rows = Vec::new();
+    let mut spans = Vec::new();
+    for line in &lines[1..] {
+        let row = cells(&text, line);
+        if row.len() != header.len() {
+            return Err(bad(
+                line.clone(),
+                format!(
+                    "{} values for {} torques in the header",
+                    row.len() - 1,
+                    torque_nm.len()
+                ),
+            ));
+        }
+        speed_rpm.push(number(&row[0])?);
+        rows.push(row[1..].iter().map(number).collect::<Result<Vec<_>, _>>()?);
+        spans.push(row);
+    }
+    Ok(MapInput {
+        speed_rpm,
+        torque_nm,
+        rows,
+        source: MapSource::Csv {
+            header_line: header_line.clone(),
+            header: header[1..].to_vec(),
+            rows: spans,
+            path,
+            text,
+        },
+    })
+}

@@ -1,0 +1,107 @@
+//! The vehicle specification: a TOML schema (units in every field name, unknown fields refused)
+//! and its validation into a checked [`Vehicle`]. Every error names the file, the line and
+//! column, the field, and what would be valid.
+//!
+//! Schema version 1. Sections: `[body]` (with `road_load`), `[transmission]` (with
+//! `[transmission.shift]` and `[transmission.torque_converter]`), `[engine]` (with `full_load`,
+//! `motoring`, `fuel_map` and `fuel`), `[motor]` (with `losses`), `[battery]` (with `cell`),
+//! `[auxiliary]`, `[ecms]` (with `hysteresis` for the SoC-hysteresis policy). The README
+//! documents each field.
+//!
+//! By concern: `schema` is the file as serde reads it; `error` is the error located in the
+//! source, and `locate` finds a field's span there; `bounds` holds the physical range of every
+//! field; `vehicle` checks the schema into the model section by section (`body`,
+//! `transmission`, `engine`, `motor`, `battery`, `ecms`); `fuel_map` checks the engine's fuel
+//! map, written inline or in a CSV file that `fuel_map_csv` reads.
+
+mod battery;
+mod body;
+mod bounds;
+mod ecms;
+mod engine;
+mod error;
+mod fuel_map;
+mod fuel_map_csv;
+mod locate;
+mod motor;
+mod schema;
+mod transmission;
+mod vehicle;
+
+use std::path::Path;
+
+pub use error::{SpecError, show};
+
+use crate::vehicle::Vehicle;
+use error::shorten_numbers;
+use locate::Ctx;
+use schema::{SPolicySpec, SpecFile};
+
+/// The newest schema this program reads.
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// Reads and checks a vehicle spec file.
+pub fn load(path: &Path) -> Result<Vehicle, SpecError> {
+    let text = std::fs::read_to_string(path).map_err(|e| SpecError {
+        file: path.to_path_buf(),
+        text: String::new(),
+        span: None,
+        field: String::new(),
+        message: format!("cannot read the spec file: {e}"),
+    })?;
+    parse(path, &text)
+}
+
+/// Checks spec text; `path` names it in errors and anchors relative file names in it.
+pub fn parse(path: &Path, text: &str) -> Result<Vehicle, SpecError> {
+    let ctx = Ctx::new(path, text);
+    // The version first, so that a newer file is told so rather than given field errors.
+    if let Some(doc) = &ctx.doc
+        && let Some(v) = doc.get_ref().get("schema_version")
+    {
+        let v = v.get_ref();
+        // A float, or an integer of any size, as written.
+        let written = match (v.as_integer(), v.as_float()) {
+            (Some(i), _) => Some((i.as_str(), u32::from_str_radix(i.as_str(), i.radix()).ok())),
+            (None, Some(f)) => Some((f.as_str(), None)),
+            (None, None) => None,
+        };
+        if let Some((text, version)) = written
+            && !version.is_some_and(|n| (1..=SCHEMA_VERSION).contains(&n))
+        {
+            let text = match text.parse::<f64>() {
+                Ok(v) if text.len() > 20 => show(v),
+                _ => text.to_string(),
+            };
+            return Err(ctx.err(
+                "schema_version",
+                format!("schema version {text} is not one this hevsize reads: it reads versions 1 to {SCHEMA_VERSION}"),
+            ));
+        }
+    }
+    let spec: SpecFile = toml::from_str(text).map_err(|e| parser_error(&ctx, &e))?;
+    vehicle::build(&ctx, spec)
+}
+
+/// A parser error at the field that holds it; at `ecms.s_policy`, the policies there are.
+fn parser_error(ctx: &Ctx, e: &toml::de::Error) -> SpecError {
+    let field = e.span().map(|s| ctx.path_at(s.start)).unwrap_or_default();
+    let message = if field == "ecms.s_policy" {
+        match ctx.value(&field).and_then(|v| v.get_ref().as_str()) {
+            Some(name) => format!("unknown policy `{name}`: valid are {}", SPolicySpec::NAMES),
+            None => format!(
+                "a policy is named by a string: valid are {}",
+                SPolicySpec::NAMES
+            ),
+        }
+    } else {
+        shorten_numbers(e.message().trim())
+    };
+    SpecError {
+        file: ctx.file.to_path_buf(),
+        text: ctx.text.to_string(),
+        field,
+        span: e.span(),
+        message,
+    }
+}

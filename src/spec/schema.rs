@@ -1,0 +1,203 @@
+//! The schema: the TOML file as serde reads it, units in every field name, unknown fields
+//! refused. Nothing here is checked beyond its type; the build modules check it.
+
+use serde::Deserialize;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct SpecFile {
+    pub(super) schema_version: u32,
+    pub(super) name: String,
+    pub(super) body: BodySpec,
+    pub(super) transmission: TransmissionSpec,
+    pub(super) engine: EngineSpec,
+    pub(super) motor: MotorSpec,
+    pub(super) battery: BatterySpec,
+    pub(super) auxiliary: AuxiliarySpec,
+    pub(super) ecms: EcmsSpec,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct BodySpec {
+    pub(super) mass_kg: f64,
+    pub(super) drag_coefficient: Option<f64>,
+    pub(super) frontal_area_m2: Option<f64>,
+    pub(super) rolling_resistance: Option<f64>,
+    pub(super) wheel_radius_m: f64,
+    pub(super) rotating_inertia_kg_m2: f64,
+    pub(super) air_density_kg_m3: Option<f64>,
+    pub(super) road_load: Option<RoadLoadSpec>,
+}
+
+/// `[body.road_load]`: coast-down coefficients instead of c_d, A and k_r.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RoadLoadSpec {
+    pub(super) f0_n: f64,
+    pub(super) f1_n_per_kmh: f64,
+    pub(super) f2_n_per_kmh2: f64,
+    pub(super) test_mass_kg: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct TransmissionSpec {
+    pub(super) gear_ratios: Vec<f64>,
+    pub(super) gear_efficiencies: Vec<f64>,
+    pub(super) final_drive_ratio: f64,
+    pub(super) final_drive_efficiency: f64,
+    pub(super) shift: ShiftSpec,
+    pub(super) torque_converter: ConverterSpec,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ShiftSpec {
+    pub(super) min_speed_rpm: f64,
+    pub(super) max_speed_rpm: f64,
+    pub(super) torque_reserve: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ConverterSpec {
+    pub(super) lockup_speed_rpm: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct EngineSpec {
+    pub(super) idle_speed_rpm: f64,
+    #[serde(default = "one")]
+    pub(super) torque_scale: f64,
+    pub(super) max_power_kw: Option<f64>,
+    pub(super) full_load: CurveSpec,
+    pub(super) motoring: CurveSpec,
+    pub(super) fuel_map: FuelMapSpec,
+    pub(super) fuel: FuelSpec,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct CurveSpec {
+    pub(super) speed_rpm: Vec<f64>,
+    pub(super) torque_nm: Vec<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct FuelMapSpec {
+    pub(super) csv: Option<String>,
+    pub(super) speed_rpm: Option<Vec<f64>>,
+    pub(super) torque_nm: Option<Vec<f64>>,
+    pub(super) fuel_g_s: Option<Vec<Vec<f64>>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct FuelSpec {
+    pub(super) density_kg_l: f64,
+    pub(super) lower_heating_value_mj_kg: f64,
+    pub(super) co2_g_l: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct MotorSpec {
+    pub(super) peak_torque_nm: f64,
+    pub(super) continuous_torque_nm: f64,
+    pub(super) base_speed_rpm: f64,
+    pub(super) max_speed_rpm: f64,
+    pub(super) losses: LossSpec,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct LossSpec {
+    pub(super) constant: f64,
+    pub(super) copper: f64,
+    pub(super) iron: f64,
+    pub(super) windage: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct BatterySpec {
+    pub(super) cell: CellSpec,
+    /// A whole number, read as a float so that any number gets the range message.
+    pub(super) cells_in_series: Option<f64>,
+    pub(super) cells_in_parallel: Option<f64>,
+    pub(super) pack_voltage_v: Option<f64>,
+    pub(super) pack_capacity_kwh: Option<f64>,
+    pub(super) soc_min: f64,
+    pub(super) soc_max: f64,
+    pub(super) soc_initial: f64,
+    pub(super) max_discharge_c_rate: f64,
+    pub(super) max_charge_c_rate: f64,
+    pub(super) specific_energy_wh_kg: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct CellSpec {
+    pub(super) capacity_ah: f64,
+    pub(super) nominal_voltage_v: f64,
+    pub(super) full_voltage_v: f64,
+    pub(super) ocv_beta: f64,
+    pub(super) discharge_resistance_mohm: f64,
+    pub(super) charge_resistance_mohm: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct AuxiliarySpec {
+    pub(super) power_w: f64,
+    pub(super) alternator_efficiency: f64,
+    pub(super) dc_dc_efficiency: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct EcmsSpec {
+    /// A whole number, read as a float so that any number gets the range message.
+    pub(super) torque_grid_points: f64,
+    pub(super) ice_max_efficiency: f64,
+    pub(super) s_policy: SPolicySpec,
+    pub(super) s: Option<f64>,
+    pub(super) s_search_min: f64,
+    pub(super) s_search_max: f64,
+    pub(super) electric_drive_max_speed_kmh: Option<f64>,
+    pub(super) hysteresis: Option<HysteresisSpec>,
+}
+
+/// `ecms.s_policy`: how the equivalence factor is chosen (eq. 8).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub(super) enum SPolicySpec {
+    /// One `s` for the whole cycle.
+    Constant,
+    /// `s` from the SoC, by the `[ecms.hysteresis]` table.
+    SocHysteresis,
+}
+
+impl SPolicySpec {
+    /// The policies as the spec names them, for the message on an unknown one.
+    pub(super) const NAMES: &str = "`constant` and `soc_hysteresis`";
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct HysteresisSpec {
+    pub(super) s_low: f64,
+    pub(super) s_mid: f64,
+    pub(super) s_high: f64,
+    pub(super) soc_min_1: f64,
+    pub(super) soc_min_2: f64,
+    pub(super) soc_max_1: f64,
+    pub(super) soc_max_2: f64,
+}

@@ -1,0 +1,118 @@
+//! `[transmission]`, `[transmission.shift]` and `[transmission.torque_converter]`.
+
+use super::bounds::{
+    FINAL_DRIVE_EFFICIENCY, FINAL_DRIVE_RATIO, GEAR_EFFICIENCY, GEAR_RATIO, LOCKUP_SPEED_RPM,
+    SHIFT_SPEED_RPM, TORQUE_RESERVE,
+};
+use super::error::SpecError;
+use super::locate::Ctx;
+use super::schema::TransmissionSpec;
+use crate::powertrain::RPM_TO_RAD_S;
+use crate::powertrain::engine::Engine;
+use crate::powertrain::transmission::{ShiftRule, Transmission};
+
+pub(super) fn build(
+    c: &Ctx,
+    t: &TransmissionSpec,
+    engine: &Engine,
+) -> Result<Transmission, SpecError> {
+    if t.gear_ratios.is_empty() {
+        return Err(c.err(
+            "transmission.gear_ratios",
+            "no gears: give at least one ratio",
+        ));
+    }
+    for (i, &r) in t.gear_ratios.iter().enumerate() {
+        let f = format!("transmission.gear_ratios[{i}]");
+        c.range(&f, r, GEAR_RATIO)?;
+        if i > 0 && r >= t.gear_ratios[i - 1] {
+            return Err(c.err(
+                &f,
+                format!(
+                    "{r} is not below the gear before it ({}): ratios go from first gear down",
+                    t.gear_ratios[i - 1]
+                ),
+            ));
+        }
+    }
+    if t.gear_efficiencies.len() != t.gear_ratios.len() {
+        return Err(c.err(
+            "transmission.gear_efficiencies",
+            format!(
+                "{} efficiencies for {} gears: give one per gear",
+                t.gear_efficiencies.len(),
+                t.gear_ratios.len()
+            ),
+        ));
+    }
+    for (i, &e) in t.gear_efficiencies.iter().enumerate() {
+        c.range(
+            &format!("transmission.gear_efficiencies[{i}]"),
+            e,
+            GEAR_EFFICIENCY,
+        )?;
+    }
+    let final_drive_ratio = c.range(
+        "transmission.final_drive_ratio",
+        t.final_drive_ratio,
+        FINAL_DRIVE_RATIO,
+    )?;
+    let final_drive_efficiency = c.range(
+        "transmission.final_drive_efficiency",
+        t.final_drive_efficiency,
+        FINAL_DRIVE_EFFICIENCY,
+    )?;
+    let min = c.range(
+        "transmission.shift.min_speed_rpm",
+        t.shift.min_speed_rpm,
+        SHIFT_SPEED_RPM,
+    )?;
+    let max = c.range(
+        "transmission.shift.max_speed_rpm",
+        t.shift.max_speed_rpm,
+        SHIFT_SPEED_RPM,
+    )?;
+    c.check(
+        max > min,
+        "transmission.shift.max_speed_rpm",
+        max,
+        &format!("above shift.min_speed_rpm ({min})"),
+    )?;
+    let engine_max_rpm = engine.max_speed_rad_s() / RPM_TO_RAD_S;
+    c.check(
+        max <= engine_max_rpm + 1e-9,
+        "transmission.shift.max_speed_rpm",
+        max,
+        &format!("at most the engine's highest full-load speed ({engine_max_rpm:.1} rpm)"),
+    )?;
+    let torque_reserve = c.range(
+        "transmission.shift.torque_reserve",
+        t.shift.torque_reserve,
+        TORQUE_RESERVE,
+    )?;
+    let idle_rpm = engine.idle_speed_rad_s / RPM_TO_RAD_S;
+    let lockup_field = "transmission.torque_converter.lockup_speed_rpm";
+    let lockup = c.range(
+        lockup_field,
+        t.torque_converter.lockup_speed_rpm,
+        LOCKUP_SPEED_RPM,
+    )?;
+    c.check(
+        lockup >= idle_rpm,
+        lockup_field,
+        lockup,
+        &format!("at least the engine idle speed ({idle_rpm} rpm)"),
+    )?;
+    Ok(Transmission {
+        gear_ratios: t.gear_ratios.clone(),
+        gear_efficiencies: t.gear_efficiencies.clone(),
+        final_drive_ratio,
+        final_drive_efficiency,
+        shift: ShiftRule {
+            min_speed_rad_s: min * RPM_TO_RAD_S,
+            max_speed_rad_s: max * RPM_TO_RAD_S,
+            torque_reserve,
+        },
+        lockup_speed_rad_s: lockup * RPM_TO_RAD_S,
+    })
+}
