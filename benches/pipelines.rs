@@ -2,15 +2,17 @@
 
 use std::process::Command;
 
+mod common;
+
 fn main() {
     divan::main();
 }
 
 fn run(args: &[&str]) {
     let out = std::env::temp_dir().join(format!("hevsize-bench-{}", std::process::id()));
-    let vehicles = concat!(env!("CARGO_MANIFEST_DIR"), "/vehicles/");
+    let vehicles = format!("{}/", common::repo_root().join("vehicles").display());
     let status = Command::new(env!("CARGO_BIN_EXE_hevsize"))
-        .args(args.iter().map(|a| a.replace("{vehicles}", vehicles)))
+        .args(args.iter().map(|a| a.replace("{vehicles}", &vehicles)))
         .arg("--quiet")
         .arg("--out")
         .arg(&out)

@@ -6,7 +6,7 @@
 //! `simulate_only` times the simulation loop alone (parse and demand set up outside);
 //! `parse_demand_simulate` times the cycle parse, the demand and the simulation together.
 
-use std::path::Path;
+mod common;
 
 use hevsize::cycle::Cycle;
 use hevsize::demand::Demand;
@@ -31,7 +31,7 @@ fn repeated_wltc_csv(repeats: usize) -> String {
 }
 
 fn mhev() -> Vehicle {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("vehicles/p2_mhev.toml");
+    let path = common::repo_root().join("vehicles/p2_mhev.toml");
     hevsize::spec::load(&path).expect("the shipped vehicle loads")
 }
 

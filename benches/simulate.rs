@@ -1,6 +1,6 @@
 //! One ECMS WLTC class 3b run on each shipped vehicle, with the spec's default torque grid.
 
-use std::path::Path;
+mod common;
 
 use hevsize::cycle::Cycle;
 use hevsize::demand::Demand;
@@ -12,9 +12,7 @@ fn main() {
 }
 
 fn setup(file: &str) -> (Vehicle, Cycle, Demand) {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("vehicles")
-        .join(file);
+    let path = common::repo_root().join("vehicles").join(file);
     let vehicle = hevsize::spec::load(&path).expect("shipped vehicle loads");
     let cycle = Cycle::wltc_class3b();
     let demand = Demand::new(&vehicle, &cycle, vehicle.drive.battery.mass_kg());

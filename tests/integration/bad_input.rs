@@ -13,12 +13,10 @@ use tempfile::TempDir;
 const EXIT_INVALID: i32 = 2;
 const EXIT_INFEASIBLE: i32 = 3;
 
-fn manifest_dir() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
 fn shipped_path(stem: &str) -> PathBuf {
-    manifest_dir().join("vehicles").join(format!("{stem}.toml"))
+    crate::repo_root()
+        .join("vehicles")
+        .join(format!("{stem}.toml"))
 }
 
 fn shipped(stem: &str) -> String {
@@ -89,7 +87,7 @@ fn workdir() -> TempDir {
     let dir = tempfile::tempdir().unwrap();
     fs::create_dir(dir.path().join("data")).unwrap();
     fs::copy(
-        manifest_dir().join("vehicles/data/engine_om611_fuel_gps.csv"),
+        crate::repo_root().join("vehicles/data/engine_om611_fuel_gps.csv"),
         dir.path().join("data/engine_om611_fuel_gps.csv"),
     )
     .unwrap();

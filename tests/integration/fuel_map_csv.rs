@@ -7,12 +7,8 @@ use std::path::{Path, PathBuf};
 
 use assert_cmd::Command;
 
-fn manifest_dir() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
 fn shipped(stem: &str) -> String {
-    fs::read_to_string(manifest_dir().join(format!("vehicles/{stem}.toml"))).unwrap()
+    fs::read_to_string(crate::repo_root().join(format!("vehicles/{stem}.toml"))).unwrap()
 }
 
 /// The shipped fuel map line of both specs.
@@ -206,7 +202,8 @@ fn a_map_without_torques_names_the_header_line() {
 #[test]
 fn a_byte_order_mark_is_accepted_and_changes_nothing() {
     let shipped_csv =
-        fs::read_to_string(manifest_dir().join("vehicles/data/engine_om611_fuel_gps.csv")).unwrap();
+        fs::read_to_string(crate::repo_root().join("vehicles/data/engine_om611_fuel_gps.csv"))
+            .unwrap();
     // The shipped map starts with comments: the mark comes before a comment there, before the
     // header in the small map.
     for csv in [
@@ -243,7 +240,8 @@ fn a_full_load_speed_out_of_order_speaks_rpm() {
     let from = "speed_rpm = [1250.0, 1500.2, 1750.4,";
     assert_eq!(base.matches(from).count(), 1);
     let text = base.replace(from, "speed_rpm = [1250.0, 1750.4, 1500.2,");
-    let e = hevsize::spec::parse(&manifest_dir().join("vehicles/p2_mhev.toml"), &text).unwrap_err();
+    let e =
+        hevsize::spec::parse(&crate::repo_root().join("vehicles/p2_mhev.toml"), &text).unwrap_err();
     assert_eq!(e.field, "engine.full_load.speed_rpm[2]");
     assert_eq!(
         e.message,
@@ -256,7 +254,8 @@ fn an_inline_flow_is_named_down_to_its_value() {
     let base = shipped("p2_mhev");
     let inline = "speed_rpm = [1250.0, 2500.0, 4250.4]\ntorque_nm = [10.0, 150.0, 300.0]\nfuel_g_s = [\n  [0.30, 1.50, 2.80],\n  [0.60, 3.00, -5.60],\n  [1.20, 5.00, 9.00],\n]";
     let text = base.replace(CSV_LINE, inline);
-    let e = hevsize::spec::parse(&manifest_dir().join("vehicles/p2_mhev.toml"), &text).unwrap_err();
+    let e =
+        hevsize::spec::parse(&crate::repo_root().join("vehicles/p2_mhev.toml"), &text).unwrap_err();
     assert_eq!(e.field, "engine.fuel_map.fuel_g_s[1][2]");
     assert_eq!(&text[e.span.clone().unwrap()], "-5.60");
     assert!(

@@ -63,14 +63,14 @@ fn digests(dir: &Path) -> BTreeMap<String, String> {
 
 #[test]
 fn golden_reports_are_unchanged() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = crate::repo_root();
     let scratch = tempfile::tempdir().unwrap();
     let mut found = toml::Table::new();
     for (name, args) in RUNS {
         let out = scratch.path().join(name);
         Command::cargo_bin("hevsize")
             .unwrap()
-            .current_dir(root)
+            .current_dir(&root)
             .args(args)
             .arg("--out")
             .arg(&out)

@@ -43,9 +43,19 @@ pub fn assert_same_reports(a: &std::path::Path, b: &std::path::Path, files: usiz
     }
 }
 
+/// The repository root, read when the tests run: cargo sets `CARGO_MANIFEST_DIR` for them, so
+/// that a checkout moved after its build, its `target/` reused, still finds its files. The
+/// path the tests were built in serves only when the variable is absent.
+pub fn repo_root() -> std::path::PathBuf {
+    std::env::var_os("CARGO_MANIFEST_DIR").map_or_else(
+        || env!("CARGO_MANIFEST_DIR").into(),
+        std::path::PathBuf::from,
+    )
+}
+
 /// A shipped vehicle file by stem.
 pub fn shipped_vehicle(stem: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("vehicles/{stem}.toml"))
+    repo_root().join(format!("vehicles/{stem}.toml"))
 }
 
 /// Runs `hevsize <command> --vehicle vehicles/<stem>.toml --out <out> <extra>` with a thread

@@ -75,7 +75,7 @@ fn assert_whole_report(out: &Path, what: &str) -> String {
 
 /// A directory tree of a user's files: a copy of `vehicles/`.
 fn users_directory(at: &Path) -> Vec<(PathBuf, Vec<u8>)> {
-    let vehicles = Path::new(env!("CARGO_MANIFEST_DIR")).join("vehicles");
+    let vehicles = crate::repo_root().join("vehicles");
     fs::create_dir(at).unwrap();
     let mut files = Vec::new();
     for e in fs::read_dir(vehicles).unwrap() {

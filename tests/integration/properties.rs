@@ -13,7 +13,6 @@
 //! Failures are not persisted to files (the shrunk case is printed instead), so a failing run
 //! leaves the source tree as it was.
 
-use std::path::Path;
 use std::sync::OnceLock;
 
 use proptest::prelude::*;
@@ -64,7 +63,7 @@ fn config(cases: u32) -> ProptestConfig {
 // ---- shared fixtures ----------------------------------------------------------------------
 
 fn shipped(stem: &str) -> Vehicle {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+    let path = crate::repo_root()
         .join("vehicles")
         .join(format!("{stem}.toml"));
     hevsize::spec::load(&path).expect("the shipped spec loads")

@@ -7,12 +7,10 @@ use std::path::{Path, PathBuf};
 
 use assert_cmd::Command;
 
-fn manifest_dir() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
 fn shipped_path(stem: &str) -> PathBuf {
-    manifest_dir().join("vehicles").join(format!("{stem}.toml"))
+    crate::repo_root()
+        .join("vehicles")
+        .join(format!("{stem}.toml"))
 }
 
 fn hevsize() -> Command {
@@ -21,7 +19,7 @@ fn hevsize() -> Command {
 
 /// The WLTC class 3b speeds (km/h), one per second from 0 to 1800 s.
 fn wltc_speeds_kmh() -> Vec<f64> {
-    let text = fs::read_to_string(manifest_dir().join("cycles/wltc_class3b.csv")).unwrap();
+    let text = fs::read_to_string(crate::repo_root().join("cycles/wltc_class3b.csv")).unwrap();
     let speeds: Vec<f64> = text
         .lines()
         .skip(1)
@@ -314,7 +312,7 @@ fn an_absurd_mass_is_refused_or_infeasible() {
     let dir = tempfile::tempdir().unwrap();
     fs::create_dir(dir.path().join("data")).unwrap();
     fs::copy(
-        manifest_dir().join("vehicles/data/engine_om611_fuel_gps.csv"),
+        crate::repo_root().join("vehicles/data/engine_om611_fuel_gps.csv"),
         dir.path().join("data/engine_om611_fuel_gps.csv"),
     )
     .unwrap();

@@ -2,7 +2,7 @@
 //! and the WLTC reference numbers, energy balance, charge sustenance, the written reports.
 
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use assert_cmd::Command;
 use hevsize::report::trace::TRACE_COLUMNS;
@@ -18,7 +18,7 @@ const WLTC_3B_PHASES_KM: [(&str, f64); 4] = [
 ];
 
 fn vehicle(stem: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
+    crate::repo_root()
         .join("vehicles")
         .join(format!("{stem}.toml"))
 }
@@ -161,9 +161,7 @@ fn wltc_3b_cycle_energy_j(stem: &str) -> f64 {
     let v = hevsize::spec::load(&vehicle(stem)).unwrap();
     let r = &v.body.road_load;
     let mass_kg = v.body.inertial_mass_kg(0.0);
-    let trace =
-        fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("cycles/wltc_class3b.csv"))
-            .unwrap();
+    let trace = fs::read_to_string(crate::repo_root().join("cycles/wltc_class3b.csv")).unwrap();
     let samples: Vec<(f64, f64)> = trace
         .lines()
         .skip(1)

@@ -60,12 +60,10 @@ const OPTIONAL_ABSENT: [(&str, &[&str]); 2] = [
     ),
 ];
 
-fn manifest_dir() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
 fn shipped_path(stem: &str) -> PathBuf {
-    manifest_dir().join("vehicles").join(format!("{stem}.toml"))
+    crate::repo_root()
+        .join("vehicles")
+        .join(format!("{stem}.toml"))
 }
 
 /// A number of the spec: its dotted path as errors name it and the byte range of its literal.
@@ -168,7 +166,7 @@ fn workdir() -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
     fs::create_dir(dir.path().join("data")).unwrap();
     fs::copy(
-        manifest_dir().join("vehicles/data/engine_om611_fuel_gps.csv"),
+        crate::repo_root().join("vehicles/data/engine_om611_fuel_gps.csv"),
         dir.path().join("data/engine_om611_fuel_gps.csv"),
     )
     .unwrap();

@@ -993,7 +993,7 @@ fn render(r: &Runs) -> String {
 fn validation_doc_holds_the_current_numbers() {
     let dir = tempfile::tempdir().unwrap();
     let generated = render(&runs(dir.path()));
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("VALIDATION.md");
+    let path = crate::repo_root().join("VALIDATION.md");
     let text = std::fs::read_to_string(&path).expect("VALIDATION.md exists");
     let (head, rest) = text
         .split_once(BEGIN)
