@@ -10,6 +10,8 @@ use super::locate::Ctx;
 use super::schema::BatterySpec;
 use crate::powertrain::battery::{Battery, Cell};
 
+/// The pack from its cell, given as cells in series and parallel or as a voltage and a
+/// capacity.
 pub(super) fn build(c: &Ctx, b: &BatterySpec) -> Result<Battery, SpecError> {
     let cs = &b.cell;
     let f = |name: &str| format!("battery.cell.{name}");

@@ -10,6 +10,7 @@ use super::locate::Ctx;
 use super::schema::{BodySpec, RoadLoadSpec};
 use crate::powertrain::road::{Body, RoadLoad};
 
+/// The body, each value in its range.
 pub(super) fn build(c: &Ctx, b: &BodySpec) -> Result<Body, SpecError> {
     let inertia = c.range(
         "body.rotating_inertia_kg_m2",

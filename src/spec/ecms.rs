@@ -11,6 +11,7 @@ use crate::ems::equivalence::{Hysteresis, SPolicy};
 use crate::powertrain::battery::Battery;
 use crate::vehicle::EcmsSettings;
 
+/// The ECMS settings; the hysteresis bands must lie inside `battery`'s SoC window.
 pub(super) fn build(c: &Ctx, e: &EcmsSpec, battery: &Battery) -> Result<EcmsSettings, SpecError> {
     let n = c.whole(
         "ecms.torque_grid_points",

@@ -36,6 +36,8 @@ fn curve(c: &Ctx, field: &str, curve: &CurveSpec, torque: Bounds) -> Result<Tabl
     Table1::new(speeds, curve.torque_nm.clone()).map_err(|e| c.err(field, e.to_string()))
 }
 
+/// The engine: its curves and fuel map scaled by `torque_scale`, the full load capped at
+/// `max_power_kw` where given.
 pub(super) fn build(c: &Ctx, e: &EngineSpec) -> Result<Engine, SpecError> {
     let scale = c.range("engine.torque_scale", e.torque_scale, TORQUE_SCALE)?;
     let idle_rpm = c.range("engine.idle_speed_rpm", e.idle_speed_rpm, IDLE_SPEED_RPM)?;

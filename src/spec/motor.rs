@@ -7,6 +7,8 @@ use super::schema::MotorSpec;
 use crate::powertrain::RPM_TO_RAD_S;
 use crate::powertrain::motor::{LossModel, Motor};
 
+/// The electric machine, its continuous torque at most its peak and its top speed above its
+/// base speed.
 pub(super) fn build(c: &Ctx, m: &MotorSpec) -> Result<Motor, SpecError> {
     let peak = c.range("motor.peak_torque_nm", m.peak_torque_nm, MOTOR_TORQUE_NM)?;
     let cont = c.range(

@@ -11,6 +11,7 @@ use crate::powertrain::RPM_TO_RAD_S;
 use crate::powertrain::engine::Engine;
 use crate::powertrain::transmission::{ShiftRule, Transmission};
 
+/// The gearbox, its ratios decreasing and its shift window inside the engine's speeds.
 pub(super) fn build(
     c: &Ctx,
     t: &TransmissionSpec,

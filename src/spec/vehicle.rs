@@ -9,6 +9,7 @@ use super::schema::{AuxiliarySpec, SpecFile};
 use super::{SCHEMA_VERSION, battery, body, ecms, engine, motor, transmission};
 use crate::vehicle::{Auxiliary, ElectricDrive, Vehicle};
 
+/// The vehicle of a parsed spec, or an error at the first field found wrong.
 pub(super) fn build(c: &Ctx, s: SpecFile) -> Result<Vehicle, SpecError> {
     let version = f64::from(s.schema_version);
     c.check(
