@@ -6,7 +6,8 @@
 //!
 //! - eq. 6, open-circuit voltage: [`powertrain::battery::Battery::open_circuit_voltage_v`]
 //! - eq. 7, battery current: [`powertrain::battery::Battery::current_a`]
-//! - eq. 8-10, ECMS: [`ems::ecms`]
+//! - eq. 8-10, ECMS: [`ems::ecms`]; eq. 10's candidate splits and their feasibility, shared by
+//!   energy managers: [`ems::candidates`]
 //! - eq. 11, road load: [`powertrain::road::Body::tractive_force_n`]
 //! - eq. 1, 3, 4, 5, WLTP weighting, range and targets: [`wltp::ovc`]
 //! - eq. 2, phase utility factors: [`wltp::utility_factor::UtilityFactor::phase_factors`]
@@ -15,6 +16,7 @@
 //!   [`sizing::power::braking_current_a`]
 //!
 //! Data flows one way: spec → vehicle → demand → energy manager and plant (`sim`) → procedures.
+//! The energy manager is a seam: [`ems::EnergyManager`], driven by [`sim::drive`].
 //! Nothing in the library prints, reads the clock or touches the terminal.
 
 pub mod cycle;

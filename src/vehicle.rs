@@ -1,6 +1,7 @@
 //! A checked vehicle: the components in SI units, as `spec` builds them.
 
-use crate::ems::equivalence::SPolicy;
+/// The ECMS settings live with the managers; re-exported here, where the vehicle carries them.
+pub use crate::ems::settings::EcmsSettings;
 use crate::powertrain::{
     battery::Battery, engine::Engine, motor::Motor, road::Body, transmission::Transmission,
 };
@@ -21,22 +22,6 @@ impl Auxiliary {
     pub fn battery_power_w(&self) -> f64 {
         self.power_w / self.dc_dc_efficiency
     }
-}
-
-/// ECMS settings (paper eq. 8-10).
-#[derive(Debug, Clone, PartialEq)]
-pub struct EcmsSettings {
-    /// EM torque candidates per step, across the EM's torque envelope.
-    pub torque_grid_points: usize,
-    /// eta_ICE,max of eq. 9.
-    pub ice_max_efficiency: f64,
-    pub policy: SPolicy,
-    /// The range the charge-sustaining tuner searches for `s`.
-    pub s_search_min: f64,
-    pub s_search_max: f64,
-    /// Pure electric driving (K0 open in traction) only up to this vehicle speed: unlimited for
-    /// a plug-in, creeping speed for a mild hybrid (paper Table 1: no pure electric mode).
-    pub electric_drive_max_speed_m_s: f64,
 }
 
 /// The hybrid's electric drive: machine, battery and their controller.

@@ -13,11 +13,13 @@
 //!
 //! with battery efficiencies taken as one in the controller (paper section 4.2).
 
-use super::Split;
+use super::candidates::Candidates;
+use super::equivalence::{Level, SPolicy};
+use super::settings::EcmsSettings;
+use super::{Decision, EnergyManager, Shortfall, Split};
 use crate::demand::{StepDemand, StepKind};
 use crate::powertrain::transmission::Converter;
 use crate::powertrain::{battery::Battery, engine::Engine, motor::Motor};
-use crate::vehicle::EcmsSettings;
 
 /// The candidate of least cost seen so far (the first of equal costs).
 #[derive(Debug, Default)]
@@ -38,12 +40,6 @@ impl Cheapest {
     fn split(self) -> Option<Split> {
         self.0.map(|(_, split)| split)
     }
-}
-
-/// A step the powertrain cannot deliver: the most shaft torque it could give.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Shortfall {
-    pub available_nm: f64,
 }
 
 /// The ECMS for one vehicle.
@@ -73,26 +69,15 @@ pub fn equivalent_consumption_g_s(fuel_rate_g_s: f64, s: f64, electric_equivalen
 }
 
 impl Ecms<'_> {
-    /// Whether the battery can supply (or take) the EM's electrical power plus the auxiliaries
-    /// for this step without leaving its current limits or its SoC window (eq. 10). With
-    /// `window` false only the current limits count.
-    #[inline]
-    fn battery_allows(
-        &self,
-        ocv_v: f64,
-        soc: f64,
-        dt_s: f64,
-        em_power_w: f64,
-        window: bool,
-    ) -> bool {
-        let b = self.battery;
-        match b.current_at_ocv_a(ocv_v, em_power_w + self.auxiliary_power_w) {
-            Ok(i) => {
-                let next = b.soc_after(soc, i, dt_s);
-                let leaves_window = (i > 0.0 && next < b.soc_min) || (i < 0.0 && next > b.soc_max);
-                b.current_allowed(i) && !(window && leaves_window)
-            }
-            Err(_) => false,
+    /// The eq. 10 candidates of this vehicle's steps.
+    pub fn candidates(&self) -> Candidates<'_> {
+        Candidates {
+            engine: self.engine,
+            motor: self.motor,
+            battery: self.battery,
+            auxiliary_power_w: self.auxiliary_power_w,
+            torque_grid_points: self.settings.torque_grid_points,
+            electric_drive_max_speed_m_s: self.settings.electric_drive_max_speed_m_s,
         }
     }
 
@@ -111,19 +96,16 @@ impl Ecms<'_> {
         let dt = step.duration_s;
         let lhv = self.engine.fuel.lower_heating_value_j_kg;
         let eta_max = self.settings.ice_max_efficiency;
-        let em_max = self.motor.max_torque_nm(w);
-        let n = self.settings.torque_grid_points;
-        let mut best = Cheapest::default();
+        let candidates = self.candidates();
 
         if step.kind == StepKind::Braking {
             // Regeneration with K0 open: from the strongest the EM allows to none.
-            let t_lo = t_req.max(-em_max);
-            for k in 0..n {
-                let t_em = t_lo * (1.0 - k as f64 / (n - 1) as f64);
+            let mut best = Cheapest::default();
+            for t_em in candidates.regen_em_torques_nm(step) {
                 let p_em = self.motor.electric_power_w(w, t_em);
                 let cost = s * equivalent_fuel_rate_g_s(p_em, lhv, eta_max);
                 if best.would_take(cost)
-                    && (t_em == 0.0 || self.battery_allows(ocv_v, soc, dt, p_em, true))
+                    && (t_em == 0.0 || candidates.battery_allows(ocv_v, soc, dt, p_em, true))
                 {
                     best.offer(
                         cost,
@@ -136,7 +118,7 @@ impl Ecms<'_> {
             }
             let regen = best.split().unwrap_or(off);
             let p_em = self.motor.electric_power_w(w, regen.em_torque_nm);
-            if self.battery_allows(ocv_v, soc, dt, p_em, true) {
+            if candidates.battery_allows(ocv_v, soc, dt, p_em, true) {
                 return Ok(regen);
             }
             // At the SoC floor, braking too light to pay the auxiliaries and the spinning EM:
@@ -153,7 +135,8 @@ impl Ecms<'_> {
         traction(true)
             .or_else(|| traction(false))
             .ok_or_else(|| Shortfall {
-                available_nm: self.traction_limit_nm(w),
+                available_nm: candidates.traction_limit_nm(w),
+                s: Some(s),
             })
     }
 
@@ -167,7 +150,8 @@ impl Ecms<'_> {
         } else {
             self.motor.electric_power_w(step.shaft_speed_rad_s, 0.0)
         };
-        if self.battery_allows(ocv_v, soc, step.duration_s, em_idle_power_w, true) {
+        let candidates = self.candidates();
+        if candidates.battery_allows(ocv_v, soc, step.duration_s, em_idle_power_w, true) {
             return Split::OFF;
         }
         let idling = StepDemand {
@@ -180,24 +164,9 @@ impl Ecms<'_> {
             .unwrap_or(Split::OFF)
     }
 
-    /// The engine's full load at a shaft speed, or zero where it cannot run (below idle, above
-    /// its top speed).
-    fn engine_full_load_nm(&self, w: f64) -> f64 {
-        let engine = self.engine;
-        if w >= engine.idle_speed_rad_s && w <= engine.max_speed_rad_s() {
-            engine.max_torque_nm(w)
-        } else {
-            0.0
-        }
-    }
-
-    /// The most shaft torque engine and EM can give at a speed.
-    fn traction_limit_nm(&self, w: f64) -> f64 {
-        self.engine_full_load_nm(w) + self.motor.max_torque_nm(w)
-    }
-
     /// The traction candidate of least equivalent consumption, if any is allowed; `electric`
-    /// offers the EM alone with K0 open.
+    /// offers the EM alone with K0 open. Outside the SoC window (`window` false) only the engine
+    /// alone is offered.
     fn best_traction(
         &self,
         step: &StepDemand,
@@ -207,74 +176,75 @@ impl Ecms<'_> {
         window: bool,
         electric: bool,
     ) -> Option<Split> {
-        let off = Split::OFF;
-        let (t_req, w, dt) = (
-            step.shaft_torque_nm,
-            step.shaft_speed_rad_s,
-            step.duration_s,
-        );
+        let (w, dt) = (step.shaft_speed_rad_s, step.duration_s);
         let lhv = self.engine.fuel.lower_heating_value_j_kg;
         let eta_max = self.settings.ice_max_efficiency;
-        let em_max = self.motor.max_torque_nm(w);
-        let n = self.settings.torque_grid_points;
+        let candidates = self.candidates();
         let mut best = Cheapest::default();
-        // Traction. Engine off, K0 open: the EM alone, up to the pure-electric speed limit.
         if electric
             && window
-            && t_req <= em_max
-            && step.speed_m_s <= self.settings.electric_drive_max_speed_m_s
+            && let Some(split) = candidates.electric(step)
         {
-            let p_em = self.motor.electric_power_w(w, t_req);
-            if self.battery_allows(ocv_v, soc, dt, p_em, window) {
-                best.offer(
-                    s * equivalent_fuel_rate_g_s(p_em, lhv, eta_max),
-                    Split {
-                        em_torque_nm: t_req,
-                        ..off
-                    },
-                );
+            let p_em = self.motor.electric_power_w(w, split.em_torque_nm);
+            if candidates.battery_allows(ocv_v, soc, dt, p_em, window) {
+                best.offer(s * equivalent_fuel_rate_g_s(p_em, lhv, eta_max), split);
             }
         }
-        // Engine on, K0 closed: T_ICE = T_req - T_EM within the engine's full load.
         let engine = self.engine;
-        let ice_max = self.engine_full_load_nm(w);
-        let engine_runs = ice_max > 0.0;
-        if engine_runs {
-            let row = engine.fuel_map_g_s.row_at(w);
-            let mut try_em = |t_em: f64| {
-                let t_ice = t_req - t_em;
-                if !(0.0..=ice_max).contains(&t_ice) || t_em.abs() > em_max {
-                    return;
-                }
-                let p_em = self.motor.electric_power_w(w, t_em);
-                let fuel = engine.fuel_rate_on_row_g_s(row, w, t_ice);
-                let cost = equivalent_consumption_g_s(
-                    fuel,
-                    s,
-                    equivalent_fuel_rate_g_s(p_em, lhv, eta_max),
-                );
-                // The battery check (eq. 7, a square root) only for a candidate that would win.
-                if !best.would_take(cost) || !self.battery_allows(ocv_v, soc, dt, p_em, window) {
-                    return;
-                }
-                best.offer(
-                    cost,
-                    Split {
-                        engine_on: true,
-                        engine_torque_nm: t_ice,
-                        em_torque_nm: t_em,
-                    },
-                );
-            };
-            try_em(0.0);
-            if window {
-                for k in 0..n {
-                    try_em(-em_max + 2.0 * em_max * k as f64 / (n - 1) as f64);
-                }
-                try_em(t_req - ice_max);
+        let row = engine.fuel_map_g_s.row_at(w);
+        for split in candidates.engine_on(step, window) {
+            let p_em = self.motor.electric_power_w(w, split.em_torque_nm);
+            let fuel = engine.fuel_rate_on_row_g_s(row, w, split.engine_torque_nm);
+            let cost =
+                equivalent_consumption_g_s(fuel, s, equivalent_fuel_rate_g_s(p_em, lhv, eta_max));
+            // The battery check (eq. 7, a square root) only for a candidate that would win.
+            if best.would_take(cost) && candidates.battery_allows(ocv_v, soc, dt, p_em, window) {
+                best.offer(cost, split);
             }
         }
         best.split()
+    }
+}
+
+/// The ECMS as an energy manager: the controller of one vehicle with its `s` policy and the
+/// policy's hysteresis level (paper Figure 8), which moves once per step.
+#[derive(Debug, Clone, Copy)]
+pub struct EcmsManager<'a> {
+    pub ecms: Ecms<'a>,
+    pub policy: SPolicy,
+    /// The hysteresis level the last step ran in (the start's before the first step).
+    pub level: Level,
+    /// The step the level and `s` were last moved for, and that `s`.
+    current: Option<(usize, f64)>,
+}
+
+impl<'a> EcmsManager<'a> {
+    /// The controller `ecms` under `policy`, starting in `level`.
+    pub fn new(ecms: Ecms<'a>, policy: SPolicy, level: Level) -> Self {
+        EcmsManager {
+            ecms,
+            policy,
+            level,
+            current: None,
+        }
+    }
+}
+
+impl EnergyManager for EcmsManager<'_> {
+    /// The policy moves its level with the SoC at the first call for a step; further calls for
+    /// the same step (the best-effort search) run at the same `s`.
+    fn decide(&mut self, index: usize, step: &StepDemand, soc: f64) -> Result<Decision, Shortfall> {
+        let s = match self.current {
+            Some((at, s)) if at == index => s,
+            _ => {
+                let (level, s) = self.policy.step(self.level, soc);
+                self.level = level;
+                self.current = Some((index, s));
+                s
+            }
+        };
+        let split = self.ecms.decide(step, soc, s)?;
+        Ok(Decision { split, s: Some(s) })
     }
 }
 

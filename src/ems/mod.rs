@@ -1,8 +1,42 @@
 //! Energy managers: per-step controllers that split the shaft torque demand between the engine,
 //! the electric machine and the friction brakes. They know nothing of the simulation loop.
+//!
+//! The seam: a manager implements [`EnergyManager`] and the loop (`sim::drive`) asks it for each
+//! step's [`Decision`]. The ECMS ([`ecms::EcmsManager`]) implements it today; the candidate
+//! splits of eq. 10 and their feasibility are shared in [`candidates`] for other managers.
 
+use crate::demand::StepDemand;
+
+pub mod candidates;
 pub mod ecms;
 pub mod equivalence;
+pub mod settings;
+
+/// A per-step controller of the hybrid powertrain.
+pub trait EnergyManager {
+    /// The split for step `index` of the run (`step`), starting at `soc`; or the shortfall when
+    /// no split meets the demand. The loop may ask again for the same `index` with the demand
+    /// scaled down (the best-effort search when misses are allowed): a manager with state moves
+    /// it once per index.
+    fn decide(&mut self, index: usize, step: &StepDemand, soc: f64) -> Result<Decision, Shortfall>;
+}
+
+/// A manager's answer for one step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Decision {
+    pub split: Split,
+    /// The equivalence factor the step ran at, for the trace's `s` column (the ECMS's; `None`
+    /// for a manager without one: the column shows NaN).
+    pub s: Option<f64>,
+}
+
+/// A step the powertrain cannot deliver: the most shaft torque it could give.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shortfall {
+    pub available_nm: f64,
+    /// As in [`Decision::s`].
+    pub s: Option<f64>,
+}
 
 /// How a step's demand was met.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]

@@ -8,8 +8,8 @@ use super::error::SpecError;
 use super::locate::Ctx;
 use super::schema::{EcmsSpec, SPolicySpec};
 use crate::ems::equivalence::{Hysteresis, SPolicy};
+use crate::ems::settings::EcmsSettings;
 use crate::powertrain::battery::Battery;
-use crate::vehicle::EcmsSettings;
 
 /// The ECMS settings; the hysteresis bands must lie inside `battery`'s SoC window.
 pub(super) fn build(c: &Ctx, e: &EcmsSpec, battery: &Battery) -> Result<EcmsSettings, SpecError> {

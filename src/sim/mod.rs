@@ -1,0 +1,281 @@
+//! The backward simulation loop: a cycle's demand, step by step, through an energy manager into
+//! the plant (engine map, EM losses, battery eq. 6-7, driveline, brakes), with a per-step trace
+//! and energy totals per phase and per cycle.
+//!
+//! Energy balance, per step and so over any run:
+//! `fuel energy + battery (open-circuit) energy = wheel energy + losses`, the losses being the
+//! engine's, the EM's and inverter's, the battery's resistive, the torque converter's slip, the
+//! gearbox and final drive's, the friction brakes', the auxiliaries' consumption and their
+//! supply's (the alternator in the conventional vehicle, the DC/DC converter in the hybrid).
+
+//!
+//! The loop is here; the plant's step in [`plant`], the totals in [`totals`]. The hybrid's
+//! energy manager is a seam: [`drive`] takes any [`EnergyManager`]; [`simulate`] runs the
+//! built-in ones ([`Manager`]).
+
+use crate::demand::{Demand, StepDemand};
+use crate::ems::ecms::{Ecms, EcmsManager};
+use crate::ems::equivalence::{Level, SPolicy};
+use crate::ems::{Decision, EnergyManager, Mode, Split};
+use crate::vehicle::Vehicle;
+
+mod plant;
+mod totals;
+
+pub use totals::{Losses, Totals};
+
+/// The plant a run drives.
+pub enum Plant<'m> {
+    /// The conventional vehicle: no EM, the engine always runs (idling at standstill), the
+    /// auxiliaries on the alternator.
+    Conventional,
+    /// The P2 hybrid under an energy manager.
+    Hybrid(&'m mut dyn EnergyManager),
+}
+
+/// Which controller runs the powertrain.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Manager {
+    /// The conventional vehicle: no EM, the engine always runs (idling at standstill), the
+    /// auxiliaries on the alternator.
+    IceOnly,
+    /// The P2 hybrid under ECMS with an `s` policy.
+    Ecms(SPolicy),
+}
+
+/// Where a run starts: the SoC, and the ECMS's hysteresis level (paper Figure 8; unused by
+/// the conventional vehicle, carried through unchanged).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Start {
+    pub soc: f64,
+    pub level: Level,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Options {
+    /// Count the steps the powertrain cannot meet (delivering what it can) instead of stopping.
+    pub allow_misses: bool,
+    /// Keep the per-step trace (the totals are always kept).
+    pub keep_trace: bool,
+}
+
+/// A step the powertrain could not meet.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "trace miss at t = {time_s} s ({speed_kmh:.1} km/h, gear {gear}, shaft {shaft_speed_rpm:.0} rpm): the cycle asks {demand_nm:.1} N m at the shaft but the powertrain has {available_nm:.1} N m ({what})"
+)]
+pub struct TraceMiss {
+    pub time_s: f64,
+    pub speed_kmh: f64,
+    pub gear: usize,
+    pub shaft_speed_rpm: f64,
+    pub demand_nm: f64,
+    pub available_nm: f64,
+    pub what: String,
+}
+
+/// One step of the trace.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepRecord {
+    pub time_s: f64,
+    pub speed_m_s: f64,
+    pub phase: usize,
+    pub gear: usize,
+    pub mode: Mode,
+    pub engine_speed_rad_s: f64,
+    pub engine_torque_nm: f64,
+    pub em_speed_rad_s: f64,
+    pub em_torque_nm: f64,
+    /// Friction brake torque at the wheels (negative).
+    pub brake_torque_nm: f64,
+    pub fuel_rate_g_s: f64,
+    pub battery_current_a: f64,
+    pub battery_voltage_v: f64,
+    /// SoC at the end of the step.
+    pub soc: f64,
+    pub s: f64,
+}
+
+/// The outcome of a simulation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Run {
+    pub records: Vec<StepRecord>,
+    /// Totals per phase of the cycle, in the cycle's phase order.
+    pub phases: Vec<Totals>,
+    pub totals: Totals,
+    pub start: Start,
+    pub end: Start,
+    /// The least and the greatest equivalence factor the steps ran at (ECMS; `None` for the
+    /// conventional vehicle and an empty cycle), kept whether or not the trace is.
+    pub s_range: Option<(f64, f64)>,
+}
+
+/// What [`drive`] gives: a run without the manager's state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Drive {
+    pub records: Vec<StepRecord>,
+    /// Totals per phase of the cycle, in the cycle's phase order.
+    pub phases: Vec<Totals>,
+    pub totals: Totals,
+    /// SoC at the end (NaN for the conventional vehicle).
+    pub soc_end: f64,
+    /// The least and the greatest `s` the manager's decisions reported (`None` if none did).
+    pub s_range: Option<(f64, f64)>,
+}
+
+/// Runs `demand` (one cycle) through the powertrain under a built-in manager.
+pub fn simulate(
+    vehicle: &Vehicle,
+    demand: &Demand,
+    phases: usize,
+    manager: Manager,
+    start: Start,
+    options: Options,
+) -> Result<Run, TraceMiss> {
+    let (run, level) = match manager {
+        Manager::IceOnly => {
+            let run = drive(
+                vehicle,
+                demand,
+                phases,
+                Plant::Conventional,
+                start.soc,
+                options,
+            )?;
+            (run, start.level)
+        }
+        Manager::Ecms(policy) => {
+            let mut ecms = EcmsManager::new(ecms_of(vehicle), policy, start.level);
+            let plant = Plant::Hybrid(&mut ecms);
+            let run = drive(vehicle, demand, phases, plant, start.soc, options)?;
+            (run, ecms.level)
+        }
+    };
+    Ok(Run {
+        records: run.records,
+        phases: run.phases,
+        totals: run.totals,
+        start,
+        end: Start {
+            soc: run.soc_end,
+            level,
+        },
+        s_range: run.s_range,
+    })
+}
+
+/// The ECMS of a hybrid vehicle.
+pub fn ecms_of(vehicle: &Vehicle) -> Ecms<'_> {
+    let drive = &vehicle.drive;
+    Ecms {
+        engine: &vehicle.engine,
+        motor: &drive.motor,
+        battery: &drive.battery,
+        settings: &drive.ecms,
+        auxiliary_power_w: vehicle.auxiliary.battery_power_w(),
+    }
+}
+
+/// Runs `demand` (one cycle) through `plant`, starting at `soc`: the loop.
+pub fn drive(
+    vehicle: &Vehicle,
+    demand: &Demand,
+    phases: usize,
+    mut plant: Plant<'_>,
+    soc: f64,
+    options: Options,
+) -> Result<Drive, TraceMiss> {
+    let mut phase_totals = vec![Totals::default(); phases.max(1)];
+    let mut records = Vec::with_capacity(if options.keep_trace {
+        demand.steps.len()
+    } else {
+        0
+    });
+    let mut soc = soc;
+    let mut s_range: Option<(f64, f64)> = None;
+    for (index, step) in demand.steps.iter().enumerate() {
+        let (outcome, s) = match &mut plant {
+            Plant::Conventional => (plant::ice_only_step(vehicle, step, options)?, None),
+            Plant::Hybrid(manager) => {
+                managed_step(vehicle, &mut **manager, index, step, soc, options)?
+            }
+        };
+        if let Some(s) = s {
+            s_range = Some(s_range.map_or((s, s), |(lo, hi)| (lo.min(s), hi.max(s))));
+        }
+        phase_totals[step.phase.min(phases.max(1) - 1)] += outcome.totals;
+        soc = outcome.soc_end;
+        if options.keep_trace {
+            records.push(StepRecord {
+                s: s.unwrap_or(f64::NAN),
+                soc,
+                ..outcome.record
+            });
+        }
+    }
+    let totals = Totals::sum(&phase_totals);
+    Ok(Drive {
+        records,
+        phases: phase_totals,
+        totals,
+        soc_end: soc,
+        s_range,
+    })
+}
+
+/// The hybrid's step under `manager`, and the `s` it reported. A miss is counted as in the
+/// conventional vehicle: the step delivers what it can, and where it can deliver nothing the
+/// driveline is opened.
+fn managed_step(
+    vehicle: &Vehicle,
+    manager: &mut dyn EnergyManager,
+    index: usize,
+    step: &StepDemand,
+    soc: f64,
+    options: Options,
+) -> Result<(plant::StepOutcome, Option<f64>), TraceMiss> {
+    let (split, plant_step, missed, s) = match manager.decide(index, step, soc) {
+        Ok(d) => (d.split, *step, false, d.s),
+        Err(short) if options.allow_misses => match best_effort(manager, index, step, soc) {
+            Some(d) => (d.split, *step, true, d.s),
+            None => (Split::OFF, plant::decoupled(step), true, short.s),
+        },
+        Err(short) => {
+            return Err(plant::miss(
+                step,
+                short.available_nm,
+                "engine full load plus EM envelope within the battery's limits",
+            ));
+        }
+    };
+    let mut outcome = plant::hybrid_step(vehicle, &plant_step, soc, split)?;
+    outcome.totals.trace_misses = usize::from(missed);
+    Ok((outcome, s))
+}
+
+/// With misses allowed: the decision for the largest fraction of the demand the manager can
+/// meet (bisection).
+fn best_effort(
+    manager: &mut dyn EnergyManager,
+    index: usize,
+    step: &StepDemand,
+    soc: f64,
+) -> Option<Decision> {
+    let (mut lo, mut hi) = (0.0, 1.0);
+    let mut found = None;
+    for _ in 0..30 {
+        let mid = 0.5 * (lo + hi);
+        let scaled = StepDemand {
+            shaft_torque_nm: step.shaft_torque_nm * mid,
+            ..*step
+        };
+        match manager.decide(index, &scaled, soc) {
+            Ok(decision) => {
+                found = Some(decision);
+                lo = mid;
+            }
+            Err(_) => hi = mid,
+        }
+    }
+    found
+}

@@ -1,0 +1,246 @@
+//! The plant's step: engine map, EM losses, battery eq. 6-7, driveline and brakes, for the
+//! conventional vehicle and for the hybrid under a given split.
+
+use super::{Options, StepRecord, Totals, TraceMiss};
+use crate::demand::{StepDemand, StepKind};
+use crate::ems::{Mode, Split};
+use crate::powertrain::transmission::Converter;
+use crate::vehicle::Vehicle;
+
+/// What one plant step produced.
+pub(super) struct StepOutcome {
+    pub(super) record: StepRecord,
+    pub(super) totals: Totals,
+    pub(super) soc_end: f64,
+}
+
+pub(super) fn miss(step: &StepDemand, available_nm: f64, what: &str) -> TraceMiss {
+    TraceMiss {
+        time_s: step.time_s,
+        speed_kmh: step.speed_m_s * 3.6,
+        gear: step.gear,
+        shaft_speed_rpm: step.shaft_speed_rad_s / crate::powertrain::RPM_TO_RAD_S,
+        demand_nm: step.shaft_torque_nm,
+        available_nm,
+        what: what.to_string(),
+    }
+}
+
+/// A step with the converter open and the shaft at rest: nothing reaches the wheels.
+pub(super) fn decoupled(step: &StepDemand) -> StepDemand {
+    StepDemand {
+        converter: Converter::Open,
+        shaft_speed_rad_s: 0.0,
+        shaft_torque_nm: 0.0,
+        ..*step
+    }
+}
+
+/// Record and totals common to both plants.
+fn base_outcome(step: &StepDemand, soc: f64) -> StepOutcome {
+    StepOutcome {
+        record: StepRecord {
+            time_s: step.time_s,
+            speed_m_s: step.speed_m_s,
+            phase: step.phase,
+            gear: step.gear,
+            mode: Mode::Standstill,
+            engine_speed_rad_s: 0.0,
+            engine_torque_nm: 0.0,
+            em_speed_rad_s: 0.0,
+            em_torque_nm: 0.0,
+            brake_torque_nm: 0.0,
+            fuel_rate_g_s: 0.0,
+            battery_current_a: 0.0,
+            battery_voltage_v: 0.0,
+            soc,
+            s: f64::NAN,
+        },
+        totals: Totals {
+            duration_s: step.duration_s,
+            distance_m: step.distance_m,
+            ..Totals::default()
+        },
+        soc_end: soc,
+    }
+}
+
+/// Driveline bookkeeping for a shaft torque delivered to the converter: converter and
+/// driveline losses, wheel work and friction brakes. Returns the brake torque at the wheels.
+fn driveline(
+    vehicle: &Vehicle,
+    step: &StepDemand,
+    shaft_torque_nm: f64,
+    totals: &mut Totals,
+) -> f64 {
+    let dt = step.duration_s;
+    let tr = &vehicle.transmission;
+    let (turbine_torque_nm, slip_loss_j) = match step.converter {
+        Converter::Open => (0.0, 0.0),
+        Converter::Locked => (shaft_torque_nm, 0.0),
+        Converter::Slipping => (
+            shaft_torque_nm,
+            shaft_torque_nm * (step.shaft_speed_rad_s - step.turbine_speed_rad_s) * dt,
+        ),
+    };
+    let transmitted_wheel_nm = if step.gear == 0 {
+        0.0
+    } else {
+        tr.wheel_torque_nm(step.gear, turbine_torque_nm)
+    };
+    let driveline_loss_j = (turbine_torque_nm * step.turbine_speed_rad_s
+        - transmitted_wheel_nm * step.wheel_speed_rad_s)
+        * dt;
+    let brake_torque_nm = if step.kind == StepKind::Braking {
+        (step.wheel_torque_nm - transmitted_wheel_nm).min(0.0)
+    } else {
+        0.0
+    };
+    let wheel_nm = transmitted_wheel_nm + brake_torque_nm;
+    let wheel_j = wheel_nm * step.wheel_speed_rad_s * dt;
+    if wheel_j >= 0.0 {
+        totals.wheel_traction_j += wheel_j;
+    } else {
+        totals.wheel_braking_j -= wheel_j;
+    }
+    totals.losses.converter_j += slip_loss_j;
+    totals.losses.driveline_j += driveline_loss_j;
+    totals.losses.brakes_j += -brake_torque_nm * step.wheel_speed_rad_s * dt;
+    brake_torque_nm
+}
+
+/// The conventional vehicle's step.
+pub(super) fn ice_only_step(
+    vehicle: &Vehicle,
+    step: &StepDemand,
+    options: Options,
+) -> Result<StepOutcome, TraceMiss> {
+    let engine = &vehicle.engine;
+    let aux = &vehicle.auxiliary;
+    let dt = step.duration_s;
+    let mut out = base_outcome(step, f64::NAN);
+    // Engine speed: the shaft's, or idle when the converter is open or the vehicle stands.
+    let w = if step.kind == StepKind::Standstill || step.converter == Converter::Open {
+        engine.idle_speed_rad_s
+    } else {
+        step.shaft_speed_rad_s.max(engine.idle_speed_rad_s)
+    };
+    let aux_torque_nm = aux.power_w / (aux.alternator_efficiency * w);
+    let wanted_nm = step.shaft_torque_nm + aux_torque_nm;
+    let max_nm = engine.max_torque_nm(w);
+    let motoring_nm = engine.motoring_torque_nm(w);
+    let mut engine_nm = wanted_nm.max(motoring_nm);
+    if engine_nm > max_nm {
+        if !options.allow_misses {
+            return Err(miss(step, max_nm - aux_torque_nm, "engine full load"));
+        }
+        engine_nm = max_nm;
+        out.totals.trace_misses = 1;
+    }
+    let shaft_nm = engine_nm - aux_torque_nm;
+    let fuel_g_s = engine.fuel_rate_g_s(w, engine_nm);
+    let fuel_g = fuel_g_s * dt;
+    let t = &mut out.totals;
+    t.fuel_g = fuel_g;
+    t.fuel_energy_j = engine.fuel.energy_j(fuel_g);
+    t.losses.engine_j = t.fuel_energy_j - engine_nm * w * dt;
+    t.losses.supply_j = (aux_torque_nm * w - aux.power_w) * dt;
+    t.losses.auxiliary_j = aux.power_w * dt;
+    // At standstill and with the converter open the shaft demand is zero: the engine's whole
+    // output goes to the alternator.
+    out.record.brake_torque_nm = driveline(vehicle, step, shaft_nm, t);
+    out.record.mode = match step.kind {
+        StepKind::Standstill => Mode::Standstill,
+        StepKind::Braking if step.converter == Converter::Open => Mode::FrictionBrake,
+        StepKind::Braking if engine_nm <= motoring_nm => Mode::Overrun,
+        _ => Mode::Engine,
+    };
+    out.record.engine_speed_rad_s = w;
+    out.record.engine_torque_nm = engine_nm;
+    out.record.fuel_rate_g_s = fuel_g_s;
+    Ok(out)
+}
+
+/// The hybrid's step for the controller's split.
+pub(super) fn hybrid_step(
+    vehicle: &Vehicle,
+    step: &StepDemand,
+    soc: f64,
+    split: Split,
+) -> Result<StepOutcome, TraceMiss> {
+    let drive = &vehicle.drive;
+    let (engine, motor, battery) = (&vehicle.engine, &drive.motor, &drive.battery);
+    let dt = step.duration_s;
+    // Decoupled from the wheels (standstill, converter open), a running engine idles.
+    let decoupled = step.kind == StepKind::Standstill || step.converter == Converter::Open;
+    let w = match (decoupled && split.engine_on, step.kind) {
+        (true, _) => engine.idle_speed_rad_s,
+        (false, StepKind::Standstill) => 0.0,
+        (false, _) => step.shaft_speed_rad_s,
+    };
+    let mut out = base_outcome(step, soc);
+    let em_power_w = if w > 0.0 {
+        motor.electric_power_w(w, split.em_torque_nm)
+    } else {
+        0.0
+    };
+    let battery_power_w = em_power_w + vehicle.auxiliary.battery_power_w();
+    let current_a = battery
+        .current_a(soc, battery_power_w)
+        .map_err(|_| miss(step, 0.0, "the battery cannot supply the auxiliaries"))?;
+    let ocv_v = battery.open_circuit_voltage_v(soc);
+    let soc_end = battery.soc_after(soc, current_a, dt);
+    let fuel_g_s = if split.engine_on {
+        engine.fuel_rate_g_s(w, split.engine_torque_nm)
+    } else {
+        0.0
+    };
+    let fuel_g = fuel_g_s * dt;
+    let t = &mut out.totals;
+    t.fuel_g = fuel_g;
+    t.fuel_energy_j = engine.fuel.energy_j(fuel_g);
+    t.battery_energy_out_j = ocv_v * current_a * dt;
+    t.ress_energy_change_wh = -battery.nominal_voltage_v() * current_a * dt / 3600.0;
+    let em_mech_j = split.em_torque_nm * w * dt;
+    if em_mech_j >= 0.0 {
+        t.em_motoring_mech_j = em_mech_j;
+    } else {
+        t.em_generating_mech_j = -em_mech_j;
+        if step.kind == StepKind::Braking {
+            t.em_regen_mech_j = -em_mech_j;
+        }
+    }
+    if em_power_w >= 0.0 {
+        t.em_electric_in_j = em_power_w * dt;
+    } else {
+        t.em_electric_out_j = -em_power_w * dt;
+    }
+    if split.engine_on {
+        t.losses.engine_j = t.fuel_energy_j - split.engine_torque_nm * w * dt;
+    }
+    t.losses.motor_j = (em_power_w * dt) - em_mech_j;
+    t.losses.battery_j = battery.resistance_ohm(current_a > 0.0) * current_a * current_a * dt;
+    t.losses.auxiliary_j = vehicle.auxiliary.power_w * dt;
+    t.losses.supply_j = (vehicle.auxiliary.battery_power_w() - vehicle.auxiliary.power_w) * dt;
+    let shaft_nm = split.engine_torque_nm + split.em_torque_nm;
+    out.record.brake_torque_nm = driveline(vehicle, step, shaft_nm, t);
+    out.record.mode = match (step.kind, split.engine_on) {
+        _ if decoupled && split.engine_on => Mode::IdleCharge,
+        (StepKind::Standstill, _) => Mode::Standstill,
+        (StepKind::Braking, _) if split.em_torque_nm < 0.0 => Mode::Regen,
+        (StepKind::Braking, _) => Mode::FrictionBrake,
+        (StepKind::Traction, false) => Mode::Electric,
+        (StepKind::Traction, true) if split.em_torque_nm > 0.0 => Mode::Assist,
+        (StepKind::Traction, true) if split.em_torque_nm < 0.0 => Mode::Charge,
+        (StepKind::Traction, true) => Mode::Engine,
+    };
+    out.record.engine_speed_rad_s = if split.engine_on { w } else { 0.0 };
+    out.record.engine_torque_nm = split.engine_torque_nm;
+    out.record.em_speed_rad_s = w;
+    out.record.em_torque_nm = split.em_torque_nm;
+    out.record.fuel_rate_g_s = fuel_g_s;
+    out.record.battery_current_a = current_a;
+    out.record.battery_voltage_v = battery.terminal_voltage_v(soc, current_a);
+    out.soc_end = soc_end;
+    Ok(out)
+}
