@@ -5,7 +5,7 @@
 //! CO2 figure), and every grid or list a bounded size, so that a typo cannot start hours of
 //! work or a panic deep in a pipeline.
 
-use hevsize::spec::show;
+use hevsize::sizing::checks;
 
 use super::Failure;
 
@@ -13,8 +13,8 @@ use super::Failure;
 /// grid has 60 x 56 = 3360; eq. 13 costs one pass over the braking points per cell.
 pub const MAX_RECOVERY_MAP_CELLS: f64 = 250_000.0;
 
-/// The most points of a list flag (`--validate-kw`, `--sweep`): each is a whole simulation.
-pub const MAX_LIST_POINTS: usize = 100;
+#[cfg(test)]
+use hevsize::sizing::checks::MAX_LIST_POINTS;
 
 /// An EM's largest maximum power, kW: well above any light-duty traction machine.
 pub const MAX_EM_POWER_KW: f64 = 1000.0;
@@ -22,41 +22,27 @@ pub const MAX_EM_POWER_KW: f64 = 1000.0;
 /// An EM's largest speed, rpm: high-speed traction machines reach about 20 000 rpm.
 pub const MAX_EM_SPEED_RPM: f64 = 30_000.0;
 
-/// The largest weighted CO2 a target may name, g/km: about three times a large van's.
-pub const MAX_CO2_G_KM: f64 = 1000.0;
-
 /// The largest equivalence factor `--s`: at 100 the ECMS prices electric energy a hundred times
 /// above fuel and never uses the EM; the tuners search far below.
 pub const MAX_EQUIVALENCE_FACTOR: f64 = 100.0;
 
-/// The refusal of a flag's value.
+/// The refusal of a flag's value ([`checks::refuse`]).
 pub fn refuse(flag: &str, v: f64, valid: &str) -> Failure {
-    Failure::Usage(format!("--{flag} {}: must be {valid}", show(v)))
+    checks::refuse(flag, v, valid).into()
 }
 
-/// `v` must lie in `(0, max]`, in `unit`.
+/// `v` must lie in `(0, max]`, in `unit` ([`checks::positive_up_to`]).
 pub fn positive_up_to(flag: &str, v: f64, max: f64, unit: &str) -> Result<(), Failure> {
-    if v.is_finite() && v > 0.0 && v <= max {
-        Ok(())
-    } else {
-        Err(refuse(flag, v, &format!("in (0, {}] {unit}", show(max))))
-    }
+    Ok(checks::positive_up_to(flag, v, max, unit)?)
 }
 
-/// `v` must lie in `[min, max]`, in `unit`.
+/// `v` must lie in `[min, max]`, in `unit` ([`checks::between`]).
 pub fn between(flag: &str, v: f64, min: f64, max: f64, unit: &str) -> Result<(), Failure> {
-    if v.is_finite() && v >= min && v <= max {
-        Ok(())
-    } else {
-        Err(refuse(
-            flag,
-            v,
-            &format!("in [{}, {}] {unit}", show(min), show(max)),
-        ))
-    }
+    Ok(checks::between(flag, v, min, max, unit)?)
 }
 
-/// A list flag: at most [`MAX_LIST_POINTS`] values, each in `[min, max]`.
+/// A list flag: at most [`checks::MAX_LIST_POINTS`] values, each in `[min, max]`
+/// ([`checks::list_between`]).
 pub fn list_between(
     flag: &str,
     values: &[f64],
@@ -64,15 +50,7 @@ pub fn list_between(
     max: f64,
     unit: &str,
 ) -> Result<(), Failure> {
-    if values.len() > MAX_LIST_POINTS {
-        return Err(Failure::Usage(format!(
-            "--{flag}: {} values, at most {MAX_LIST_POINTS} (each is a simulation of its own)",
-            values.len()
-        )));
-    }
-    values
-        .iter()
-        .try_for_each(|&v| between(flag, v, min, max, unit))
+    Ok(checks::list_between(flag, values, min, max, unit)?)
 }
 
 /// How many values `grid` gives from `min` to `max` in steps of `step` (as a float, so that a

@@ -13,6 +13,7 @@ use hevsize::cycle::{Cycle, CycleError};
 use hevsize::report::finite::NonFinite;
 use hevsize::report::{OutDir, ReportError, WriteError};
 use hevsize::sim::TraceMiss;
+use hevsize::sizing::checks::ParamError;
 use hevsize::spec::SpecError;
 use hevsize::vehicle::Vehicle;
 use hevsize::wltp::charge_sustaining::TuneError;
@@ -51,6 +52,12 @@ impl From<WriteError> for Failure {
             WriteError::Io(e) => Failure::Report(e),
             WriteError::NonFinite(e) => Failure::NonFinite(e),
         }
+    }
+}
+
+impl From<ParamError> for Failure {
+    fn from(e: ParamError) -> Self {
+        Failure::Usage(e.0)
     }
 }
 

@@ -25,6 +25,16 @@ impl Fuel {
         self.litres(fuel_g) * self.co2_g_l
     }
 
+    /// Fuel consumption over a distance, l/100 km.
+    pub fn l_per_100km(&self, fuel_g: f64, distance_km: f64) -> f64 {
+        100.0 * self.litres(fuel_g) / distance_km
+    }
+
+    /// CO2 emission over a distance, g/km.
+    pub fn co2_g_per_km(&self, fuel_g: f64, distance_km: f64) -> f64 {
+        self.co2_g(fuel_g) / distance_km
+    }
+
     pub fn energy_j(&self, fuel_g: f64) -> f64 {
         fuel_g * 1e-3 * self.lower_heating_value_j_kg
     }

@@ -2,6 +2,8 @@
 //! ([`out_dir`]: written aside, swapped into place whole, never a directory hevsize did not
 //! write).
 
+pub mod capacity;
+pub mod csv;
 pub mod finite;
 pub mod out_dir;
 pub mod plot;

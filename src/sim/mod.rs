@@ -9,7 +9,7 @@
 //! supply's (the alternator in the conventional vehicle, the DC/DC converter in the hybrid).
 
 //!
-//! The loop is here; the plant's step in [`plant`], the totals in [`totals`]. The hybrid's
+//! The loop is here; the plant's step in `plant`, the totals in `totals`. The hybrid's
 //! energy manager is a seam: [`drive`] takes any [`EnergyManager`]; [`simulate`] runs the
 //! built-in ones ([`Manager`]).
 

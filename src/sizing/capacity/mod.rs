@@ -14,6 +14,13 @@
 //! ([`Tests`]) serves every curve, so sizing under several regulations in one run gives what
 //! separate runs give.
 
+mod pipeline;
+
+pub use pipeline::{
+    BatteryOut, CapacityInput, CapacityParams, CapacityReport, CapacityRunError, CurveResult, Em,
+    EmRequirementOut, IceOnly, run,
+};
+
 use std::collections::HashMap;
 
 use rayon::prelude::*;

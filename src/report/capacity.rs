@@ -1,0 +1,358 @@
+//! The capacity method's report files: its CSV tables and its figures (paper Figures 9-12),
+//! one function per file.
+
+use serde::Serialize;
+
+use super::csv::csv_of;
+use super::plot::{Chart, PALETTE};
+use super::trace::trace_csv;
+use crate::cycle::Cycle;
+use crate::powertrain::RPM_TO_RAD_S;
+use crate::powertrain::motor::Motor;
+use crate::sizing::capacity::{CapacityReport, CapacityRow, CurveResult, LocusPoint};
+use crate::wltp::cd_cs::CdCsTest;
+
+/// A report's files, by name, in the order they are written.
+pub fn files(report: &CapacityReport, cycle: &Cycle) -> Vec<(&'static str, Vec<u8>)> {
+    let test = &report.test;
+    let mut files = vec![
+        ("sweep.csv", csv_of(&report.sweep)),
+        (
+            "cd_cs_trace.csv",
+            trace_csv(cycle, test.cycles.iter().map(|r| r.records.as_slice())),
+        ),
+        ("phases.csv", csv_of(&test.phases)),
+        ("ice_torque_locus.csv", locus_csv(&report.locus)),
+        ("ev_performance.csv", csv_of(&report.traction_curve)),
+        (
+            "fig10_em_working_points.svg",
+            fig10(&report.locus, test, &report.motor).into_bytes(),
+        ),
+        ("fig11_soc_speed.svg", fig11(test, cycle).into_bytes()),
+        (
+            "fig12_capacity_sweep.svg",
+            fig12(&report.sweep).into_bytes(),
+        ),
+    ];
+    if report.by_utility_factor.len() > 1 {
+        let (rows, curves) = (&report.sweep, &report.by_utility_factor);
+        files.push((
+            "sweep_by_utility_factor.csv",
+            sweep_by_curve_csv(rows, curves),
+        ));
+        let target = report.input.target_co2_g_km;
+        files.push((
+            "fig_co2_by_utility_factor.svg",
+            fig_by_curve(rows, curves, target).into_bytes(),
+        ));
+    }
+    files
+}
+
+fn sweep_by_curve_csv(rows: &[CapacityRow], curves: &[CurveResult]) -> Vec<u8> {
+    #[derive(Serialize)]
+    struct Row<'a> {
+        utility_factor: &'a str,
+        capacity_kwh: f64,
+        r_cda_km: f64,
+        utility_factor_r_cda: f64,
+        co2_weighted_g_km: f64,
+    }
+    let out: Vec<Row> = curves
+        .iter()
+        .flat_map(|c| {
+            rows.iter().enumerate().map(move |(j, r)| Row {
+                utility_factor: &c.utility_factor,
+                capacity_kwh: r.capacity_kwh,
+                r_cda_km: r.r_cda_km,
+                utility_factor_r_cda: c.sweep_utility_factor_r_cda[j],
+                co2_weighted_g_km: c.sweep_co2_weighted_g_km[j],
+            })
+        })
+        .collect();
+    csv_of(&out)
+}
+
+/// Weighted CO2 against capacity, one line per curve, with each curve's sized capacity.
+fn fig_by_curve(rows: &[CapacityRow], curves: &[CurveResult], target_g_km: f64) -> String {
+    let sized = curves.iter().filter_map(|c| c.capacity_kwh);
+    let x_max = rows
+        .iter()
+        .map(|r| r.capacity_kwh)
+        .chain(sized)
+        .fold(1.0, f64::max)
+        * 1.05;
+    let y_max = curves
+        .iter()
+        .flat_map(|c| c.sweep_co2_weighted_g_km.iter().copied())
+        .chain([target_g_km])
+        .fold(1.0, f64::max)
+        * 1.05;
+    let mut chart = Chart::new(
+        "Weighted CO2 against capacity under each utility factor",
+        "battery capacity (kWh)",
+        "weighted CO2 (g/km)",
+        (0.0, x_max),
+        (0.0, y_max),
+    );
+    chart.line(
+        &[(0.0, target_g_km), (x_max, target_g_km)],
+        "black",
+        &format!("target {target_g_km} g/km"),
+    );
+    for (k, c) in curves.iter().enumerate() {
+        let colour = PALETTE[k % PALETTE.len()];
+        let line: Vec<(f64, f64)> = rows
+            .iter()
+            .zip(&c.sweep_co2_weighted_g_km)
+            .map(|(r, &co2)| (r.capacity_kwh, co2))
+            .collect();
+        chart.line(&line, colour, &c.utility_factor);
+        if let (Some(kwh), Some(co2)) = (c.capacity_kwh, c.co2_weighted_g_km) {
+            chart.scatter(
+                &[(kwh, co2)],
+                colour,
+                &format!("{}: sized", c.utility_factor),
+            );
+        }
+    }
+    chart.render()
+}
+
+fn locus_csv(locus: &[LocusPoint]) -> Vec<u8> {
+    #[derive(Serialize)]
+    struct Row {
+        time_s: f64,
+        engine_speed_rpm: f64,
+        torque_request_nm: f64,
+    }
+    let rows: Vec<Row> = locus
+        .iter()
+        .map(|p| Row {
+            time_s: p.time_s,
+            engine_speed_rpm: p.speed_rad_s / RPM_TO_RAD_S,
+            torque_request_nm: p.torque_nm,
+        })
+        .collect();
+    csv_of(&rows)
+}
+
+fn envelope(motor: &Motor) -> Vec<(f64, f64)> {
+    (0..=140)
+        .map(|k| motor.max_speed_rad_s * k as f64 / 140.0)
+        .map(|w| (w / RPM_TO_RAD_S, motor.max_torque_nm(w)))
+        .collect()
+}
+
+fn fig10(locus: &[LocusPoint], test: &CdCsTest, motor: &Motor) -> String {
+    let ice: Vec<(f64, f64)> = locus
+        .iter()
+        .map(|p| (p.speed_rad_s / RPM_TO_RAD_S, p.torque_nm))
+        .collect();
+    let em: Vec<(f64, f64)> = test
+        .cycles
+        .iter()
+        .flat_map(|r| r.records.iter())
+        .filter(|r| r.em_torque_nm != 0.0)
+        .map(|r| (r.em_speed_rad_s / RPM_TO_RAD_S, r.em_torque_nm))
+        .collect();
+    let env = envelope(motor);
+    let neg: Vec<(f64, f64)> = env.iter().map(|&(w, t)| (w, -t)).collect();
+    let t = motor.peak_torque_nm * 1.1;
+    Chart::new(
+        "EM working points in the CD+CS test and the ICE-only torque locus (Fig. 9-10)",
+        "speed (rpm)",
+        "torque (N m)",
+        (0.0, motor.max_speed_rad_s / RPM_TO_RAD_S),
+        (-t, t),
+    )
+    .scatter(&ice, PALETTE[4], "ICE-only torque request")
+    .scatter(&em, PALETTE[0], "EM working points")
+    .line(&env, "black", "EM envelope")
+    .line(&neg, "black", "")
+    .render()
+}
+
+fn fig11(test: &CdCsTest, cycle: &Cycle) -> String {
+    let duration = cycle.duration_s();
+    let mut soc = Vec::new();
+    let mut speed = Vec::new();
+    let mut distance_km = 0.0;
+    let mut r_cda_time = None;
+    for (c, run) in test.cycles.iter().enumerate() {
+        for (i, r) in run.records.iter().enumerate() {
+            let t = c as f64 * duration + r.time_s - cycle.time_s[0];
+            soc.push((t, 100.0 * r.soc));
+            speed.push((t, r.speed_m_s * 3.6));
+            distance_km += r.speed_m_s * cycle.step_duration_s(i) / 1000.0;
+            if r_cda_time.is_none() && distance_km >= test.results.r_cda_km {
+                r_cda_time = Some(t);
+            }
+        }
+    }
+    let n = test.results.transition_cycle as f64;
+    let t_end = test.cycles.len() as f64 * duration;
+    let mut chart = Chart::new(
+        "SoC and speed over the CD+CS test (Fig. 11)",
+        "time (s)",
+        "SoC (%) / speed (km/h)",
+        (0.0, t_end),
+        (0.0, 140.0),
+    );
+    chart
+        .line(&speed, PALETTE[5], "speed (km/h)")
+        .line(&soc, PALETTE[0], "SoC (%)");
+    chart.vline((n - 1.0) * duration, PALETTE[1], "cycle n starts");
+    chart.vline(n * duration, PALETTE[1], "confirmation n+1");
+    if let Some(t) = r_cda_time {
+        chart.vline(t, "black", "R_CDA");
+    }
+    chart.render()
+}
+
+fn fig12(rows: &[CapacityRow]) -> String {
+    let x_max = rows.iter().map(|r| r.capacity_kwh).fold(1.0, f64::max);
+    let range: Vec<(f64, f64)> = rows.iter().map(|r| (r.capacity_kwh, r.r_cda_km)).collect();
+    let co2: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| (r.capacity_kwh, r.co2_weighted_g_km))
+        .collect();
+    let uf: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| (r.capacity_kwh, 100.0 * r.utility_factor_r_cda))
+        .collect();
+    let y_max = range
+        .iter()
+        .chain(&co2)
+        .chain(&uf)
+        .map(|p| p.1)
+        .fold(100.0, f64::max)
+        * 1.05;
+    Chart::new(
+        "Range, weighted CO2 and utility factor against capacity (Fig. 12)",
+        "battery capacity (kWh)",
+        "R_CDA (km) / CO2 (g/km) / UF (%)",
+        (0.0, x_max),
+        (0.0, y_max),
+    )
+    .line(&range, PALETTE[0], "R_CDA (km)")
+    .line(&co2, PALETTE[1], "weighted CO2 (g/km)")
+    .line(&uf, PALETTE[2], "cumulative UF (%)")
+    .render()
+}
+
+/// The text summary, line by line.
+pub fn text(
+    report: &CapacityReport,
+    vehicle: &str,
+    cycle: &str,
+    note: Option<&str>,
+) -> Vec<String> {
+    let (em, w, p, e) = (
+        &report.em,
+        &report.wltp,
+        &report.pack,
+        &report.ev_performance,
+    );
+    let mut lines = vec![format!("hevsize capacity: {vehicle} on {cycle}")];
+    if let Some(note) = note {
+        lines.push(format!("  note: {note}"));
+    }
+    lines.push(format!(
+        "  EM from the ICE-only locus: {:.1} N m at {:.0} rpm, {:.1} kW (largest power request {:.1} kW at {:.0} rpm)",
+        em.peak_torque_nm,
+        em.base_speed_rpm,
+        em.peak_power_kw,
+        report.em_requirement.max_power_kw,
+        report.em_requirement.speed_at_max_power_rpm
+    ));
+    lines.push(format!(
+        "  electric: 0-50 {} s, 0-120 {} s, top {:.0} km/h, {:.0} km/h on 6 %, {:.0} % at 30 km/h, {:.0} % at 60 km/h",
+        seconds(e.time_0_50_kmh_s),
+        seconds(e.time_0_120_kmh_s),
+        e.top_speed_kmh,
+        e.speed_on_6_percent_kmh,
+        e.gradeability_30_kmh_percent,
+        e.gradeability_60_kmh_percent
+    ));
+    lines.push(format!(
+        "  target {:.1} g/km under {}: estimate {:.2} kWh from {:.1} kWh, verified {:.2} kWh in {} runs -> {:.1} g/km",
+        report.input.target_co2_g_km,
+        report.utility_factor.name,
+        report.estimate.capacity_target_kwh,
+        report.input.tentative_kwh,
+        report.battery.capacity_kwh,
+        report.iterations.len(),
+        w.co2_weighted_g_km
+    ));
+    lines.push(format!(
+        "  pack {}s{}p, {:.1} V, {:.0} Ah, {:.2} kWh, {:.0} kg; R_CDA {:.2} km, UF {:.3}, CS {:.2} l/100 km, peak EM current {:.0} A",
+        p.cells_in_series,
+        p.cells_in_parallel,
+        p.nominal_voltage_v,
+        p.capacity_ah,
+        p.energy_kwh,
+        p.mass_kg,
+        w.r_cda_km,
+        w.utility_factor_r_cda,
+        w.fc_cs_l_100km,
+        w.peak_em_current_a
+    ));
+    lines.push(format!(
+        "  {:>6} {:>6} {:>8} {:>8} {:>7} {:>8} {:>6}",
+        "kWh", "kg", "FC_CS", "FC_w", "CO2_w", "R_CDA", "UF"
+    ));
+    for r in &report.sweep {
+        lines.push(format!(
+            "  {:>6.1} {:>6.0} {:>8.2} {:>8.2} {:>7.1} {:>8.2} {:>6.3}",
+            r.capacity_kwh,
+            r.battery_mass_kg,
+            r.fc_cs_l_100km,
+            r.fc_weighted_l_100km,
+            r.co2_weighted_g_km,
+            r.r_cda_km,
+            r.utility_factor_r_cda
+        ));
+    }
+    if report.by_utility_factor.len() > 1 {
+        lines.push(
+            "  by utility factor (same simulations; R_CDA does not depend on the curve):".into(),
+        );
+        for c in &report.by_utility_factor {
+            match (c.capacity_kwh, c.co2_weighted_g_km, c.utility_factor_r_cda) {
+                (Some(kwh), Some(co2), Some(phi)) => lines.push(format!(
+                    "    {:<14} {:>7.2} kWh for {:.1} g/km, UF(R_CDA) {:.3}; sweep CO2_w {}",
+                    c.utility_factor,
+                    kwh,
+                    co2,
+                    phi,
+                    list(&c.sweep_co2_weighted_g_km)
+                )),
+                _ => lines.push(format!(
+                    "    {:<14} not sized{}: {}; sweep CO2_w {}",
+                    c.utility_factor,
+                    c.estimate
+                        .map(|e| format!(" (eq. 4-5 estimate {:.1} kWh)", e.capacity_target_kwh))
+                        .unwrap_or_default(),
+                    c.not_sized.as_deref().unwrap_or(""),
+                    list(&c.sweep_co2_weighted_g_km)
+                )),
+            }
+        }
+    }
+    lines
+}
+
+/// Numbers to one decimal, space-separated.
+fn list(values: &[f64]) -> String {
+    values
+        .iter()
+        .map(|v| format!("{v:.1}"))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// A time to one decimal, or "never" for a speed not reached.
+fn seconds(t: Option<f64>) -> String {
+    t.map_or_else(|| "never".to_string(), |t| format!("{t:.1}"))
+}
