@@ -7,6 +7,7 @@ pub mod csv;
 pub mod finite;
 pub mod out_dir;
 pub mod plot;
+pub mod power;
 pub mod summary;
 pub mod trace;
 

@@ -1,0 +1,355 @@
+//! The power method's report files: its CSV tables and its figures (paper Figures 13-19), one
+//! function per file, and its text summary.
+
+use super::csv::csv_bytes;
+use super::plot::{Chart, PALETTE, contour};
+use super::trace::trace_csv;
+use crate::cycle::Cycle;
+use crate::powertrain::RPM_TO_RAD_S;
+use crate::sizing::power::validation::Row;
+use crate::sizing::power::{
+    BrakingPoint, Distribution, POWER_BIN_KW, PowerReport, RecoveryMap, SPEED_BIN_RPM,
+    recoverable_power_w,
+};
+
+/// A report's files, by name, in the order they are written.
+pub fn files(report: &PowerReport, cycle: &Cycle) -> Vec<(&'static str, Vec<u8>)> {
+    let (p0_w, w0) = (report.max_power_w, report.base_speed_rad_s);
+    let (points, map, records) = (&report.points, &report.map, &report.validated.run.records);
+    let soc: Vec<(f64, f64)> = records.iter().map(|r| (r.time_s, 100.0 * r.soc)).collect();
+    vec![
+        ("braking_points.csv", braking_points_csv(points, p0_w, w0)),
+        (
+            "braking_distribution.csv",
+            distribution_csv(&report.distribution),
+        ),
+        ("recovery_map.csv", recovery_map_csv(map)),
+        ("validation.csv", rows_csv(&report.validation)),
+        ("cs_trace.csv", trace_csv(cycle, [records.as_slice()])),
+        (
+            "fig13_braking_distribution.svg",
+            fig13(&report.distribution).into_bytes(),
+        ),
+        (
+            "fig14_braking_points.svg",
+            fig14(points, p0_w, w0).into_bytes(),
+        ),
+        ("fig16_recovery_map.svg", fig16(map, p0_w, w0).into_bytes()),
+        (
+            "fig18_validation.svg",
+            fig18(&report.validation).into_bytes(),
+        ),
+        ("fig19_soc.svg", fig19(&soc).into_bytes()),
+    ]
+}
+
+/// The text summary, line by line.
+pub fn text(report: &PowerReport, vehicle: &str, cycle: &str, note: Option<&str>) -> Vec<String> {
+    let (em, b, p, c) = (&report.em, &report.battery, &report.pack, &report.chosen);
+    let mut lines = vec![format!("hevsize power: {vehicle} on {cycle}")];
+    if let Some(note) = note {
+        lines.push(format!("  note: {note}"));
+    }
+    lines.push(format!(
+        "  braking energy {:.3} kWh at the EM shaft over {} steps",
+        report.braking.energy_kwh, report.braking.points
+    ));
+    lines.push(format!(
+        "  EM ({}): {:.1} kW at {:.0} rpm, {:.1} N m, recovers {:.1} % (eq. 13)",
+        report.input.em_chosen_by,
+        em.max_power_kw,
+        em.base_speed_rpm,
+        em.peak_torque_nm,
+        100.0 * em.recovered_share_eq13
+    ));
+    lines.push(format!(
+        "  battery: I_traction {:.1} A, I_braking {:.1} A -> {:.1} Ah; pack {}s{}p, {:.1} V, {:.2} kWh, {:.1} kg",
+        b.traction_current_a,
+        b.braking_current_a,
+        b.capacity_ah,
+        p.cells_in_series,
+        p.cells_in_parallel,
+        p.nominal_voltage_v,
+        p.energy_kwh,
+        p.mass_kg
+    ));
+    lines.push(format!(
+        "  CS ECMS: {:.2} l/100 km vs {:.2} ICE-only, saving {:.1} %, s = {:.4}, SoC swing {:.1} %",
+        c.fuel_l_100km,
+        report.ice_only.fuel_l_100km,
+        100.0 * c.fuel_saving,
+        c.s,
+        100.0 * c.soc_peak_to_peak
+    ));
+    for r in &report.validation {
+        lines.push(format!(
+            "    {:>5.1} kW: {:.2} l/100 km, saving {:>5.1} %, recovered {:>5.1} % (eq. 13 {:>5.1} %)",
+            r.max_power_kw,
+            r.fuel_l_100km,
+            100.0 * r.fuel_saving,
+            100.0 * r.recovered_share_simulated,
+            100.0 * r.recovered_share_eq13
+        ));
+    }
+    for f in &report.validation_failures {
+        lines.push(format!(
+            "    {:>5.1} kW: not validated: {}",
+            f.max_power_kw, f.reason
+        ));
+    }
+    lines
+}
+
+fn braking_points_csv(points: &[BrakingPoint], p0_w: f64, w0: f64) -> Vec<u8> {
+    csv_bytes(
+        &[
+            "time_s",
+            "em_speed_rpm",
+            "torque_nm",
+            "power_kw",
+            "inside_characteristic",
+        ],
+        points.iter().map(|p| {
+            vec![
+                format!("{:.3}", p.time_s),
+                format!("{:.2}", p.speed_rad_s / RPM_TO_RAD_S),
+                format!("{:.3}", p.torque_nm),
+                format!("{:.4}", p.power_w / 1e3),
+                (p.power_w <= recoverable_power_w(p0_w, w0, p.speed_rad_s)).to_string(),
+            ]
+        }),
+    )
+}
+
+fn distribution_csv(d: &Distribution) -> Vec<u8> {
+    let max = d.max_time_s();
+    let mut rows = Vec::new();
+    for (i, row) in d.time_s.iter().enumerate() {
+        for (j, &t) in row.iter().enumerate() {
+            rows.push(vec![
+                format!("{:.0}", i as f64 * SPEED_BIN_RPM),
+                format!("{:.0}", (i + 1) as f64 * SPEED_BIN_RPM),
+                format!("{:.0}", j as f64 * POWER_BIN_KW),
+                format!("{:.0}", (j + 1) as f64 * POWER_BIN_KW),
+                format!("{t:.3}"),
+                format!("{:.5}", t / max),
+            ]);
+        }
+    }
+    csv_bytes(
+        &[
+            "speed_rpm_low",
+            "speed_rpm_high",
+            "power_kw_low",
+            "power_kw_high",
+            "time_s",
+            "density",
+        ],
+        rows,
+    )
+}
+
+fn recovery_map_csv(map: &RecoveryMap) -> Vec<u8> {
+    let mut rows = Vec::new();
+    for (p, row) in map.max_power_w.iter().zip(&map.share) {
+        for (w, s) in map.base_speed_rad_s.iter().zip(row) {
+            rows.push(vec![
+                format!("{:.3}", p / 1e3),
+                format!("{:.1}", w / RPM_TO_RAD_S),
+                format!("{s:.6}"),
+            ]);
+        }
+    }
+    csv_bytes(&["max_power_kw", "base_speed_rpm", "recovered_share"], rows)
+}
+
+fn rows_csv(rows: &[Row]) -> Vec<u8> {
+    csv_bytes(
+        &[
+            "max_power_kw",
+            "base_speed_rpm",
+            "peak_torque_nm",
+            "battery_capacity_ah",
+            "pack",
+            "s",
+            "fuel_l_100km",
+            "fuel_saving",
+            "recovered_share_simulated",
+            "recovered_share_eq13",
+            "soc_peak_to_peak",
+            "cs_energy_change_wh",
+            "cs_balanced",
+        ],
+        rows.iter().map(|r| {
+            vec![
+                format!("{:.3}", r.max_power_kw),
+                format!("{:.1}", r.base_speed_rpm),
+                format!("{:.3}", r.peak_torque_nm),
+                format!("{:.3}", r.battery_capacity_ah),
+                format!("{}s{}p", r.pack_cells_in_series, r.pack_cells_in_parallel),
+                format!("{:.5}", r.s),
+                format!("{:.4}", r.fuel_l_100km),
+                format!("{:.5}", r.fuel_saving),
+                format!("{:.5}", r.recovered_share_simulated),
+                format!("{:.5}", r.recovered_share_eq13),
+                format!("{:.5}", r.soc_peak_to_peak),
+                format!("{:.2}", r.charge_sustaining.ress_energy_change_wh),
+                r.charge_sustaining.balanced.to_string(),
+            ]
+        }),
+    )
+}
+
+fn fig13(d: &Distribution) -> String {
+    let max = d.max_time_s();
+    let mut cells = Vec::new();
+    for (i, row) in d.time_s.iter().enumerate() {
+        for (j, &t) in row.iter().enumerate().filter(|(_, t)| **t > 0.0) {
+            cells.push((
+                i as f64 * SPEED_BIN_RPM,
+                (i + 1) as f64 * SPEED_BIN_RPM,
+                j as f64 * POWER_BIN_KW,
+                (j + 1) as f64 * POWER_BIN_KW,
+                t / max,
+            ));
+        }
+    }
+    let x_max = d.speed_edges_rad_s.last().copied().unwrap_or(1.0) / RPM_TO_RAD_S;
+    let y_max = d.power_edges_w.last().copied().unwrap_or(1.0) / 1e3;
+    Chart::new(
+        "Braking power distribution over EM speed (Fig. 13; darker = more time)",
+        "EM speed (rpm)",
+        "braking power (kW)",
+        (0.0, x_max),
+        (0.0, y_max),
+    )
+    .heat(&cells)
+    .render()
+}
+
+fn characteristic(p0_w: f64, w0: f64, x_max_rpm: f64) -> Vec<(f64, f64)> {
+    (0..=100)
+        .map(|k| x_max_rpm * k as f64 / 100.0)
+        .map(|r| (r, recoverable_power_w(p0_w, w0, r * RPM_TO_RAD_S) / 1e3))
+        .collect()
+}
+
+fn fig14(points: &[BrakingPoint], p0_w: f64, w0: f64) -> String {
+    let (inside, outside): (Vec<_>, Vec<_>) = points
+        .iter()
+        .partition(|p| p.power_w <= recoverable_power_w(p0_w, w0, p.speed_rad_s));
+    let xy = |ps: &[&BrakingPoint]| {
+        ps.iter()
+            .map(|p| (p.speed_rad_s / RPM_TO_RAD_S, p.power_w / 1e3))
+            .collect::<Vec<_>>()
+    };
+    let x_max = points
+        .iter()
+        .map(|p| p.speed_rad_s / RPM_TO_RAD_S)
+        .fold(1.0, f64::max);
+    let y_max = points.iter().map(|p| p.power_w / 1e3).fold(1.0, f64::max);
+    Chart::new(
+        "Braking points and the EM characteristic (Fig. 14)",
+        "EM speed (rpm)",
+        "braking power (kW)",
+        (0.0, x_max),
+        (0.0, y_max),
+    )
+    .scatter(&xy(&inside), PALETTE[0], "inside: recovered whole")
+    .scatter(&xy(&outside), PALETTE[1], "outside: recovered in part")
+    .line(
+        &characteristic(p0_w, w0, x_max),
+        PALETTE[2],
+        "EM characteristic, eq. 13",
+    )
+    .render()
+}
+
+fn fig16(map: &RecoveryMap, p0_w: f64, w0: f64) -> String {
+    let x: Vec<f64> = map
+        .base_speed_rad_s
+        .iter()
+        .map(|w| w / RPM_TO_RAD_S)
+        .collect();
+    let y: Vec<f64> = map.max_power_w.iter().map(|p| p / 1e3).collect();
+    let mut cells = Vec::new();
+    for (i, row) in map.share.iter().enumerate() {
+        for (j, &s) in row.iter().enumerate() {
+            let (dx, dy) = (
+                x.get(1).map_or(1.0, |x1| x1 - x[0]),
+                y.get(1).map_or(1.0, |y1| y1 - y[0]),
+            );
+            cells.push((
+                x[j] - dx / 2.0,
+                x[j] + dx / 2.0,
+                y[i] - dy / 2.0,
+                y[i] + dy / 2.0,
+                s,
+            ));
+        }
+    }
+    // share[i][j] is over (power i, speed j): transpose for contour(x = speed, y = power).
+    let z: Vec<Vec<f64>> = (0..x.len())
+        .map(|j| map.share.iter().map(|row| row[j]).collect())
+        .collect();
+    let mut chart = Chart::new(
+        "Recovered share of braking energy, eq. 13 (Fig. 16)",
+        "EM base speed (rpm)",
+        "EM maximum power (kW)",
+        (x[0], *x.last().unwrap_or(&x[0])),
+        (y[0], *y.last().unwrap_or(&y[0])),
+    );
+    chart.heat(&cells);
+    for (k, level) in [0.5, 0.7, 0.8, 0.9, 0.95].into_iter().enumerate() {
+        chart.segments(
+            &contour(&x, &y, &z, level),
+            PALETTE[(k + 1) % PALETTE.len()],
+            &format!("{:.0} %", 100.0 * level),
+        );
+    }
+    chart.scatter(&[(w0 / RPM_TO_RAD_S, p0_w / 1e3)], "black", "chosen EM");
+    chart.render()
+}
+
+fn fig18(rows: &[Row]) -> String {
+    let rec: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| (r.max_power_kw, 100.0 * r.recovered_share_eq13))
+        .collect();
+    let sim: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| (r.max_power_kw, 100.0 * r.recovered_share_simulated))
+        .collect();
+    let save: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| (r.max_power_kw, 100.0 * r.fuel_saving))
+        .collect();
+    let x_max = rows.iter().map(|r| r.max_power_kw).fold(1.0, f64::max);
+    Chart::new(
+        "Recovered energy and fuel saving against EM power (Fig. 18)",
+        "EM maximum power (kW)",
+        "%",
+        (0.0, x_max),
+        (0.0, 100.0),
+    )
+    .line(&rec, PALETTE[0], "recovered, eq. 13")
+    .line(&sim, PALETTE[3], "recovered, simulation")
+    .line(&save, PALETTE[1], "fuel saving")
+    .render()
+}
+
+fn fig19(soc: &[(f64, f64)]) -> String {
+    let (lo, hi) = soc.iter().fold((100.0f64, 0.0f64), |(lo, hi), &(_, s)| {
+        (lo.min(s), hi.max(s))
+    });
+    let t_max = soc.last().map_or(1.0, |p| p.0);
+    Chart::new(
+        "Battery SoC over the WLTC, charge sustaining (Fig. 19)",
+        "time (s)",
+        "SoC (%)",
+        (0.0, t_max),
+        ((lo - 2.0).floor(), (hi + 2.0).ceil()),
+    )
+    .line(soc, PALETTE[0], "SoC")
+    .render()
+}

@@ -1,0 +1,332 @@
+//! The power-based method as one call (paper section 5.2, Figure 3): the ICE-only run and its
+//! braking demand at the EM's place, the recovery map (eq. 13) and the choice of EM, the
+//! battery (eq. 14-16) and the charge-sustaining validation sweep.
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::validation::{Row, Validated, ValidationError, validate};
+use super::{
+    BatteryNeed, BrakingPoint, Distribution, RecoveryMap, braking_distribution, braking_energy_j,
+    braking_points, recovery_map,
+};
+use crate::cycle::Cycle;
+use crate::demand::Demand;
+use crate::powertrain::RPM_TO_RAD_S;
+use crate::sim::{Manager, Options, Start, TraceMiss, simulate};
+use crate::sizing::checks::{
+    MAX_EM_POWER_KW, MAX_EM_SPEED_RPM, MAX_RECOVERY_MAP_CELLS, ParamError, grid, grid_len,
+    list_between, positive_up_to, refuse,
+};
+use crate::sizing::pack::PackDesign;
+use crate::spec::show;
+use crate::vehicle::Vehicle;
+use crate::wltp::charge_sustaining::TuneError;
+
+/// The braking distribution's bins (Figure 13).
+pub const SPEED_BIN_RPM: f64 = 100.0;
+pub const POWER_BIN_KW: f64 = 1.0;
+
+/// What the power method is asked, each number checked in its range.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PowerParams {
+    pub target_recovery: f64,
+    /// An EM given outright (both or neither), instead of the one the target chooses.
+    pub em_power_kw: Option<f64>,
+    pub em_base_speed_rpm: Option<f64>,
+    /// A constant EM efficiency instead of the design's map.
+    pub em_efficiency: Option<f64>,
+    pub power_step_kw: f64,
+    pub power_max_kw: f64,
+    pub speed_min_rpm: f64,
+    pub speed_max_rpm: f64,
+    pub speed_step_rpm: f64,
+    pub validate_kw: Vec<f64>,
+}
+
+impl PowerParams {
+    /// Every number in its range and the recovery map within [`MAX_RECOVERY_MAP_CELLS`].
+    pub fn check(&self) -> Result<(), ParamError> {
+        let a = self;
+        if !(a.target_recovery > 0.0 && a.target_recovery <= 1.0) {
+            return Err(refuse(
+                "target-recovery",
+                a.target_recovery,
+                "a share in (0, 1] (a recovery above 100 % does not exist)",
+            ));
+        }
+        if let Some(p) = a.em_power_kw {
+            positive_up_to("em-power-kw", p, MAX_EM_POWER_KW, "kW")?;
+        }
+        if let Some(w) = a.em_base_speed_rpm {
+            positive_up_to("em-base-speed-rpm", w, MAX_EM_SPEED_RPM, "rpm")?;
+        }
+        if let Some(e) = a.em_efficiency.filter(|e| !(*e > 0.0 && *e <= 1.0)) {
+            return Err(refuse("em-efficiency", e, "in (0, 1]"));
+        }
+        positive_up_to("power-max-kw", a.power_max_kw, MAX_EM_POWER_KW, "kW")?;
+        let up_to_max = "kW (up to --power-max-kw)";
+        positive_up_to("power-step-kw", a.power_step_kw, a.power_max_kw, up_to_max)?;
+        positive_up_to("speed-max-rpm", a.speed_max_rpm, MAX_EM_SPEED_RPM, "rpm")?;
+        let up_to_max = "rpm (up to --speed-max-rpm)";
+        positive_up_to("speed-min-rpm", a.speed_min_rpm, a.speed_max_rpm, up_to_max)?;
+        positive_up_to("speed-step-rpm", a.speed_step_rpm, MAX_EM_SPEED_RPM, "rpm")?;
+        let cells = grid_len(a.power_step_kw, a.power_max_kw, a.power_step_kw)
+            * grid_len(a.speed_min_rpm, a.speed_max_rpm, a.speed_step_rpm);
+        if cells > MAX_RECOVERY_MAP_CELLS {
+            return Err(ParamError(format!(
+                "the recovery map of --power-step-kw {} to --power-max-kw {} by --speed-step-rpm {} from --speed-min-rpm {} to --speed-max-rpm {} has {} cells, at most {} are allowed: take coarser steps",
+                show(a.power_step_kw),
+                show(a.power_max_kw),
+                show(a.speed_step_rpm),
+                show(a.speed_min_rpm),
+                show(a.speed_max_rpm),
+                show(cells),
+                show(MAX_RECOVERY_MAP_CELLS)
+            )));
+        }
+        let validate = &a.validate_kw;
+        list_between(
+            "validate-kw",
+            validate,
+            f64::MIN_POSITIVE,
+            MAX_EM_POWER_KW,
+            "kW",
+        )
+    }
+}
+
+/// Why the power method stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum PowerRunError {
+    #[error(transparent)]
+    Miss(#[from] TraceMiss),
+    #[error("the cycle {0} has no braking: there is no energy to recover")]
+    NoBraking(String),
+    #[error(
+        "no EM on the grid (up to {max_kw} kW) recovers {:.1} % of the braking energy; the best reaches {:.1} %: raise --power-max-kw or lower --target-recovery",
+        100.0 * target,
+        100.0 * best
+    )]
+    NoEm { max_kw: f64, target: f64, best: f64 },
+    #[error("the chosen EM does not validate: {0}")]
+    Chosen(ValidationError),
+}
+
+/// The method's inputs as it ran.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PowerInput {
+    pub target_recovery: f64,
+    pub em_chosen_by: &'static str,
+    pub power_grid_kw: [f64; 3],
+    pub speed_grid_rpm: [f64; 3],
+}
+
+/// Everything the method found. The serialized fields make the summary; the skipped ones are
+/// the series the report's CSV files and figures are drawn from.
+#[derive(Debug, Clone, Serialize)]
+pub struct PowerReport {
+    /// Serialized by the caller, with what it knows of the input files.
+    #[serde(skip)]
+    pub input: PowerInput,
+    pub ice_only: IceOnly,
+    pub braking: Braking,
+    pub em: Em,
+    pub battery: BatteryNeed,
+    pub pack: PackDesign,
+    pub chosen: Row,
+    pub validation: Vec<Row>,
+    /// Sweep points that could not be validated, with the reason.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub validation_failures: Vec<SweepFailure>,
+    /// The braking steps of the ICE-only run at the EM's place.
+    #[serde(skip)]
+    pub points: Vec<BrakingPoint>,
+    #[serde(skip)]
+    pub distribution: Distribution,
+    #[serde(skip)]
+    pub map: RecoveryMap,
+    /// The chosen EM's validation.
+    #[serde(skip)]
+    pub validated: Validated,
+    /// The chosen EM's characteristic (eq. 13): P_0 and omega_0.
+    #[serde(skip)]
+    pub max_power_w: f64,
+    #[serde(skip)]
+    pub base_speed_rad_s: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepFailure {
+    pub max_power_kw: f64,
+    pub reason: String,
+}
+
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct IceOnly {
+    pub fuel_l_100km: f64,
+    pub co2_g_km: f64,
+}
+
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Braking {
+    pub energy_kwh: f64,
+    pub points: usize,
+    pub max_power_kw: f64,
+}
+
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Em {
+    pub max_power_kw: f64,
+    pub base_speed_rpm: f64,
+    pub peak_torque_nm: f64,
+    pub continuous_torque_nm: f64,
+    pub max_speed_rpm: f64,
+    pub recovered_share_eq13: f64,
+    pub efficiency_at_rated_point: f64,
+    pub max_efficiency: f64,
+}
+
+/// Runs the power method on `vehicle` over `cycle`; `progress` hears each stage start.
+pub fn run(
+    vehicle: &Vehicle,
+    cycle: &Cycle,
+    params: &PowerParams,
+    progress: &dyn Fn(&str),
+) -> Result<PowerReport, PowerRunError> {
+    let args = params;
+    let phases = cycle.phases.len();
+
+    // 1. The ICE-only run and its braking demand at the EM's place.
+    progress("power: ICE-only run");
+    let ice_demand = Demand::new(vehicle, cycle, 0.0);
+    let soc = vehicle.drive.soc_initial;
+    let start = Start {
+        soc,
+        level: vehicle.drive.ecms.policy.initial_level(soc),
+    };
+    let ice = simulate(
+        vehicle,
+        &ice_demand,
+        phases,
+        Manager::IceOnly,
+        start,
+        Options::default(),
+    )?;
+    let fuel = &vehicle.engine.fuel;
+    let km = ice.totals.distance_m / 1000.0;
+    let ice_fuel_l_100km = fuel.l_per_100km(ice.totals.fuel_g, km);
+    let points = braking_points(&ice_demand);
+    let braking_j = braking_energy_j(&points);
+    if braking_j <= 0.0 {
+        return Err(PowerRunError::NoBraking(cycle.name.clone()));
+    }
+
+    // 2-3. Recovery map and the choice of EM.
+    progress("power: recovery map");
+    let powers_w: Vec<f64> = grid(args.power_step_kw, args.power_max_kw, args.power_step_kw)
+        .iter()
+        .map(|p| p * 1e3)
+        .collect();
+    let speeds: Vec<f64> = grid(args.speed_min_rpm, args.speed_max_rpm, args.speed_step_rpm)
+        .iter()
+        .map(|r| r * RPM_TO_RAD_S)
+        .collect();
+    let map = recovery_map(&points, &powers_w, &speeds);
+    let (p0_w, w0, chosen_by) = match (args.em_power_kw, args.em_base_speed_rpm) {
+        (Some(p), Some(w)) => (p * 1e3, w * RPM_TO_RAD_S, "override"),
+        _ => {
+            let (p, w, _) = map.choose(args.target_recovery).ok_or_else(|| {
+                let best = map.share.iter().flatten().fold(0.0f64, |a, &b| a.max(b));
+                PowerRunError::NoEm {
+                    max_kw: args.power_max_kw,
+                    target: args.target_recovery,
+                    best,
+                }
+            })?;
+            (p, w, "target")
+        }
+    };
+
+    // 4-6. The design and the validation sweep.
+    progress("power: validation sweep");
+    let mut sweep_w: Vec<f64> = args
+        .validate_kw
+        .iter()
+        .map(|p| p * 1e3)
+        .chain([p0_w])
+        .collect();
+    sweep_w.sort_by(f64::total_cmp);
+    sweep_w.dedup();
+    let efficiency = args.em_efficiency;
+    let results: Vec<_> = sweep_w
+        .par_iter()
+        .map(|&p| validate(vehicle, cycle, p, w0, efficiency, ice_fuel_l_100km, &points))
+        .collect();
+    // The chosen EM must validate; another sweep point that cannot is reported, not fatal.
+    let mut validated = Vec::with_capacity(results.len());
+    let mut failures = Vec::new();
+    let mut chosen = None;
+    for (&p, r) in sweep_w.iter().zip(results) {
+        match r {
+            Ok(v) => {
+                if p == p0_w {
+                    chosen = Some(validated.len());
+                }
+                validated.push(v);
+            }
+            Err(ValidationError::Tune {
+                source: TuneError::Miss(m),
+                ..
+            }) if p == p0_w => return Err(PowerRunError::Miss(m)),
+            Err(e) if p == p0_w => return Err(PowerRunError::Chosen(e)),
+            Err(e) => failures.push(SweepFailure {
+                max_power_kw: p / 1e3,
+                reason: e.to_string(),
+            }),
+        }
+    }
+    let validation: Vec<Row> = validated.iter().map(|v| v.row.clone()).collect();
+    let chosen = validated.swap_remove(chosen.expect("the chosen power is in the sweep"));
+    let motor = &chosen.design.vehicle.drive.motor;
+    let distribution =
+        braking_distribution(&points, SPEED_BIN_RPM * RPM_TO_RAD_S, POWER_BIN_KW * 1e3);
+    Ok(PowerReport {
+        input: PowerInput {
+            target_recovery: args.target_recovery,
+            em_chosen_by: chosen_by,
+            power_grid_kw: [args.power_step_kw, args.power_max_kw, args.power_step_kw],
+            speed_grid_rpm: [args.speed_min_rpm, args.speed_max_rpm, args.speed_step_rpm],
+        },
+        ice_only: IceOnly {
+            fuel_l_100km: ice_fuel_l_100km,
+            co2_g_km: fuel.co2_g_per_km(ice.totals.fuel_g, km),
+        },
+        braking: Braking {
+            energy_kwh: braking_j / 3.6e6,
+            points: points.len(),
+            max_power_kw: points.iter().map(|p| p.power_w).fold(0.0, f64::max) / 1e3,
+        },
+        em: Em {
+            max_power_kw: p0_w / 1e3,
+            base_speed_rpm: w0 / RPM_TO_RAD_S,
+            peak_torque_nm: motor.peak_torque_nm,
+            continuous_torque_nm: motor.continuous_torque_nm,
+            max_speed_rpm: motor.max_speed_rad_s / RPM_TO_RAD_S,
+            recovered_share_eq13: chosen.row.recovered_share_eq13,
+            efficiency_at_rated_point: motor.efficiency(w0, motor.peak_torque_nm),
+            max_efficiency: motor.max_efficiency(),
+        },
+        battery: chosen.design.need,
+        pack: chosen.design.pack,
+        chosen: chosen.row.clone(),
+        validation,
+        validation_failures: failures,
+        points,
+        distribution,
+        map,
+        validated: chosen,
+        max_power_w: p0_w,
+        base_speed_rad_s: w0,
+    })
+}

@@ -1,0 +1,196 @@
+//! A charge-sustaining check of one EM size (paper Figure 18).
+
+use serde::Serialize;
+
+use super::{
+    BatteryNeed, BrakingPoint, battery_need, braking_energy_j, braking_points,
+    recovered_energy_share,
+};
+use crate::cycle::Cycle;
+use crate::demand::Demand;
+use crate::ems::equivalence::SPolicy;
+use crate::powertrain::RPM_TO_RAD_S;
+use crate::sim::{Manager, Options, Run, Start, simulate};
+use crate::sizing::pack::{PackDesign, design_pack};
+use crate::vehicle::Vehicle;
+use crate::wltp::charge_sustaining::{CsCheck, TuneError, balance_fraction, tune_s};
+
+/// An EM of `max_power_w` and `base_speed_rad_s` from the vehicle's EM design, the battery
+/// its currents need, and the vehicle that carries both.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Design {
+    pub vehicle: Vehicle,
+    pub need: BatteryNeed,
+    pub pack: PackDesign,
+}
+
+/// Why a design cannot be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "a {power_kw:.1} kW EM needs more than the {voltage_v:.1} V, {resistance_mohm:.1} mOhm battery can give at efficiency {efficiency:.3} (U^2 < 4 R P / eta in eq. 15)"
+)]
+pub struct TooWeak {
+    pub power_kw: f64,
+    pub voltage_v: f64,
+    pub resistance_mohm: f64,
+    pub efficiency: f64,
+}
+
+/// Builds the design; `efficiency` overrides the EM map's motoring efficiency at its rated
+/// point for the current calculation.
+pub fn design(
+    base: &Vehicle,
+    max_power_w: f64,
+    base_speed_rad_s: f64,
+    efficiency: Option<f64>,
+) -> Result<Design, TooWeak> {
+    let motor = base
+        .drive
+        .motor
+        .scaled(max_power_w / base_speed_rad_s, base_speed_rad_s);
+    let battery = &base.drive.battery;
+    let eta =
+        efficiency.unwrap_or_else(|| motor.efficiency(base_speed_rad_s, motor.peak_torque_nm));
+    let (u, r) = (battery.nominal_voltage_v(), battery.resistance_ohm(true));
+    let need = battery_need(
+        u,
+        r,
+        max_power_w,
+        eta,
+        battery.max_discharge_c_rate,
+        battery.max_charge_c_rate,
+    )
+    .ok_or(TooWeak {
+        power_kw: max_power_w / 1e3,
+        voltage_v: u,
+        resistance_mohm: r * 1e3,
+        efficiency: eta,
+    })?;
+    let pack = design_pack(
+        &battery.cell,
+        u,
+        need.capacity_ah,
+        battery.specific_energy_wh_kg,
+    );
+    let mut new_battery = battery.with_parallel(f64::from(pack.cells_in_parallel));
+    new_battery.cells_in_series = pack.cells_in_series;
+    Ok(Design {
+        vehicle: base.with_motor(motor).with_battery(new_battery),
+        need,
+        pack,
+    })
+}
+
+/// One row of the validation sweep.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Row {
+    pub max_power_kw: f64,
+    pub base_speed_rpm: f64,
+    pub peak_torque_nm: f64,
+    pub battery_capacity_ah: f64,
+    pub pack_cells_in_series: u32,
+    pub pack_cells_in_parallel: u32,
+    pub s: f64,
+    pub fuel_l_100km: f64,
+    pub fuel_saving: f64,
+    /// Braking energy the EM recovered in the simulation, over the braking energy at its shaft.
+    pub recovered_share_simulated: f64,
+    /// Eq. 13's share for the same characteristic.
+    pub recovered_share_eq13: f64,
+    pub soc_peak_to_peak: f64,
+    pub charge_sustaining: CsCheck,
+}
+
+/// A validated design with its run (trace kept).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Validated {
+    pub row: Row,
+    pub run: Run,
+    pub design: Design,
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ValidationError {
+    #[error(transparent)]
+    TooWeak(#[from] TooWeak),
+    #[error("{power_kw:.1} kW EM: {source}")]
+    Tune { power_kw: f64, source: TuneError },
+}
+
+/// Tunes a constant `s` for charge sustenance on the design and reports its fuel and
+/// recovered energy against the ICE-only fuel and the ICE-only braking points.
+pub fn validate(
+    base: &Vehicle,
+    cycle: &Cycle,
+    max_power_w: f64,
+    base_speed_rad_s: f64,
+    efficiency: Option<f64>,
+    ice_fuel_l_100km: f64,
+    ice_braking: &[BrakingPoint],
+) -> Result<Validated, ValidationError> {
+    let design = design(base, max_power_w, base_speed_rad_s, efficiency)?;
+    let v = &design.vehicle;
+    let demand = Demand::new(v, cycle, v.drive.battery.mass_kg());
+    let phases = cycle.phases.len();
+    let soc = v.drive.soc_initial;
+    let start = |policy: SPolicy| Start {
+        soc,
+        level: policy.initial_level(soc),
+    };
+    let run_at = |s: f64, keep_trace: bool| {
+        let policy = SPolicy::Constant(s);
+        simulate(
+            v,
+            &demand,
+            phases,
+            Manager::Ecms(policy),
+            start(policy),
+            Options {
+                allow_misses: false,
+                keep_trace,
+            },
+        )
+    };
+    let tune_err = |source: TuneError| ValidationError::Tune {
+        power_kw: max_power_w / 1e3,
+        source,
+    };
+    let tuned = tune_s(
+        |s| run_at(s, false),
+        v.drive.ecms.s_search_min,
+        v.drive.ecms.s_search_max,
+        balance_fraction(cycle),
+    )
+    .map_err(tune_err)?;
+    let run = run_at(tuned.s, true).map_err(|e| tune_err(TuneError::Miss(e)))?;
+    let fuel = &v.engine.fuel;
+    let km = run.totals.distance_m / 1000.0;
+    let fuel_l_100km = 100.0 * fuel.litres(run.totals.fuel_g) / km;
+    let braking_j = braking_energy_j(&braking_points(&demand));
+    let (lo, hi) = run
+        .records
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| {
+            (lo.min(r.soc), hi.max(r.soc))
+        });
+    let row = Row {
+        max_power_kw: max_power_w / 1e3,
+        base_speed_rpm: base_speed_rad_s / RPM_TO_RAD_S,
+        peak_torque_nm: v.drive.motor.peak_torque_nm,
+        battery_capacity_ah: design.need.capacity_ah,
+        pack_cells_in_series: design.pack.cells_in_series,
+        pack_cells_in_parallel: design.pack.cells_in_parallel,
+        s: tuned.s,
+        fuel_l_100km,
+        fuel_saving: 1.0 - fuel_l_100km / ice_fuel_l_100km,
+        recovered_share_simulated: if braking_j > 0.0 {
+            run.totals.em_regen_mech_j / braking_j
+        } else {
+            0.0
+        },
+        recovered_share_eq13: recovered_energy_share(ice_braking, max_power_w, base_speed_rad_s),
+        soc_peak_to_peak: (hi.max(soc) - lo.min(soc)).max(0.0),
+        charge_sustaining: CsCheck::of_run(&run, &demand, cycle),
+    };
+    Ok(Validated { row, run, design })
+}
