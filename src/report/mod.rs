@@ -8,8 +8,10 @@ pub mod finite;
 pub mod out_dir;
 pub mod plot;
 pub mod power;
+pub mod simulate;
 pub mod summary;
 pub mod trace;
+pub mod validate;
 
 pub use out_dir::{Committed, MARKER, OutDir, ReportError, WriteError};
 

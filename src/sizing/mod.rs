@@ -5,3 +5,7 @@ pub mod checks;
 pub mod ev_performance;
 pub mod pack;
 pub mod power;
+pub mod simulate;
+
+/// A step the powertrain could not meet: what every pipeline may stop with.
+pub use crate::sim::TraceMiss;
