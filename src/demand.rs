@@ -131,8 +131,8 @@ impl Demand {
         }
     }
 
-    /// WLTP cycle energy demand: the positive traction energy at the wheels, J
-    /// (GTR 15 Annex 8: sum of max(F_i, 0) d_i).
+    /// Paper eq. 12, `E_cycle = integral of F_veh v_veh dt` over the positive tractive force:
+    /// the WLTP cycle energy demand at the wheels, J (GTR 15 Annex 8: sum of max(F_i, 0) d_i).
     pub fn cycle_energy_j(&self) -> f64 {
         self.steps
             .iter()

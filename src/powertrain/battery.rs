@@ -99,11 +99,26 @@ impl Battery {
         let disc = v * v - 4.0 * r * power_w;
         if disc < 0.0 {
             return Err(PowerLimit::BeyondMaximumPower {
-                max_power_w: v * v / (4.0 * r),
+                max_power_w: self.max_power_w(v),
             });
         }
         // (V - sqrt(D)) / 2R, in the form that stays exact for small powers.
         Ok(2.0 * power_w / (v + disc.sqrt()))
+    }
+
+    /// The most power the pack can give at an open-circuit voltage `v`: V^2 / 4R with the
+    /// discharge resistance, where eq. 7's root vanishes.
+    pub fn max_power_w(&self, v: f64) -> f64 {
+        v * v / (4.0 * self.resistance_ohm(true))
+    }
+
+    /// Eq. 7 at the nominal voltage with the discharge resistance, saturating at the V^2 / 4R
+    /// limit: the peak-current figure of the CD+CS test (charging powers give negative currents
+    /// on the same resistance).
+    pub fn current_at_nominal_voltage_a(&self, power_w: f64) -> f64 {
+        let v_nom = self.nominal_voltage_v();
+        let r = self.resistance_ohm(true);
+        (v_nom - (v_nom * v_nom - 4.0 * r * power_w).max(0.0).sqrt()) / (2.0 * r)
     }
 
     /// Terminal voltage at a current.

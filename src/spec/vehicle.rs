@@ -59,7 +59,7 @@ fn check_battery_can_drive_motor(c: &Ctx, v: &Vehicle) -> Result<(), SpecError> 
     let p_w =
         m.electric_power_w(m.base_speed_rad_s, m.peak_torque_nm) + v.auxiliary.battery_power_w();
     let ocv = b.open_circuit_voltage_v(b.soc_min);
-    let p_max_w = ocv * ocv / (4.0 * b.resistance_ohm(true));
+    let p_max_w = b.max_power_w(ocv);
     if p_w > p_max_w {
         return Err(c.err(
             "battery.cell.discharge_resistance_mohm",

@@ -261,13 +261,11 @@ fn base_low(policy: SPolicy) -> f64 {
 fn peak_em_current_a(vehicle: &Vehicle, run: &Run) -> f64 {
     let battery = &vehicle.drive.battery;
     let motor = &vehicle.drive.motor;
-    let v_nom = battery.nominal_voltage_v();
-    let r = battery.resistance_ohm(true);
     run.records
         .iter()
         .map(|rec| {
             let p = motor.electric_power_w(rec.em_speed_rad_s, rec.em_torque_nm);
-            (v_nom - (v_nom * v_nom - 4.0 * r * p).max(0.0).sqrt()) / (2.0 * r)
+            battery.current_at_nominal_voltage_a(p)
         })
         .fold(0.0, f64::max)
 }
@@ -286,14 +284,14 @@ fn evaluate(
     let km = |m: f64| m / 1000.0;
     let co2 = |t: &crate::sim::Totals| {
         if t.distance_m > 0.0 {
-            fuel.co2_g(t.fuel_g) / km(t.distance_m)
+            fuel.co2_g_per_km(t.fuel_g, km(t.distance_m))
         } else {
             0.0
         }
     };
     let fc = |t: &crate::sim::Totals| {
         if t.distance_m > 0.0 {
-            100.0 * fuel.litres(t.fuel_g) / km(t.distance_m)
+            fuel.l_per_100km(t.fuel_g, km(t.distance_m))
         } else {
             0.0
         }

@@ -178,8 +178,9 @@ pub fn braking_distribution(
     }
 }
 
-/// Paper eq. 15: the battery current when the EM gives `power_w` at efficiency `eta` from a
-/// battery of voltage `U` and resistance `R`: `U I = P / eta + R I^2`.
+/// Paper eq. 15, eq. 14's power balance `U I = P / eta + R I^2` solved for the battery current
+/// when the EM gives `power_w` at efficiency `eta` from a battery of voltage `U` and resistance
+/// `R`.
 /// `None` when the power is beyond what the battery can give (U^2 < 4 R P / eta).
 pub fn traction_current_a(
     voltage_v: f64,
@@ -191,7 +192,7 @@ pub fn traction_current_a(
     (disc >= 0.0).then(|| (voltage_v - disc.sqrt()) / (2.0 * resistance_ohm))
 }
 
-/// The braking current from the same power balance with the power flowing in:
+/// The braking current from eq. 14's power balance with the power flowing in:
 /// `U I = -P eta + R I^2`, so `I = (U - sqrt(U^2 + 4 R P eta)) / 2R`, negative. The paper prints
 /// eq. 16 with `-4 R P eta` under the root, a sign slip: that form gives +440 A, not its -371 A;
 /// this one gives the paper's -371 A (REFERENCE.md).

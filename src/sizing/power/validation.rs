@@ -165,7 +165,7 @@ pub fn validate(
     let run = run_at(tuned.s, true).map_err(|e| tune_err(TuneError::Miss(e)))?;
     let fuel = &v.engine.fuel;
     let km = run.totals.distance_m / 1000.0;
-    let fuel_l_100km = 100.0 * fuel.litres(run.totals.fuel_g) / km;
+    let fuel_l_100km = fuel.l_per_100km(run.totals.fuel_g, km);
     let braking_j = braking_energy_j(&braking_points(&demand));
     let (lo, hi) = run
         .records
