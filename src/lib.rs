@@ -9,11 +9,14 @@
 //! - eq. 8-10, ECMS: [`ems::ecms`]; eq. 10's candidate splits and their feasibility, shared by
 //!   energy managers: [`ems::candidates`]
 //! - eq. 11, road load: [`powertrain::road::Body::tractive_force_n`]
+//! - eq. 12, cycle energy: [`demand::Demand::cycle_energy_j`]
 //! - eq. 1, 3, 4, 5, WLTP weighting, range and targets: [`wltp::ovc`]
 //! - eq. 2, phase utility factors: [`wltp::utility_factor::UtilityFactor::phase_factors`]
 //! - eq. 13, recovered braking power: [`sizing::power::recoverable_power_w`]
-//! - eq. 14-16, battery currents: [`sizing::power::traction_current_a`],
+//! - eq. 14-16, battery power balance and currents: [`sizing::power::traction_current_a`],
 //!   [`sizing::power::braking_current_a`]
+//! - Figure 1 and Figure 3, the two methods as calls: [`sizing::capacity::run`],
+//!   [`sizing::power::run`]
 //!
 //! Data flows one way: spec → vehicle → demand → energy manager and plant (`sim`) → procedures.
 //! The energy manager is a seam: [`ems::EnergyManager`], driven by [`sim::drive`].
