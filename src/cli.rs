@@ -31,6 +31,13 @@ pub enum Command {
     /// torque locus, the WLTP CD+CS test with utility-factor weighting (eq. 1-3), the battery for
     /// a CO2 target (eq. 4-5) verified by simulation, and a sweep of capacities (Table 4).
     Capacity(CapacityArgs),
+    /// Sweep a design space from a plan (vehicles, cycles, axes of spec fields, an evaluation):
+    /// one row per point in points.csv, the Pareto front of the plan's objectives in
+    /// summary.toml and pareto_front.svg. Runs whole, or as one shard of a batch job.
+    Sweep(SweepArgs),
+    /// Merge the shards of a sweep into the report the unsharded run writes, byte for byte:
+    /// every shard of one plan exactly once, or an error (exit 2).
+    Merge(MergeArgs),
 }
 
 /// Options every command that writes a report shares.
@@ -211,4 +218,43 @@ pub struct CapacityArgs {
         allow_negative_numbers = true
     )]
     pub sweep: Vec<f64>,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// The sweep plan (TOML); the vehicle and cycle paths in it are relative to its directory.
+    #[arg(long, value_name = "FILE")]
+    pub plan: PathBuf,
+    /// Run shard K of N only: the points at positions i with i mod N = K in the plan's point
+    /// list sorted by id (stable across machines and reruns). The shard's report goes to
+    /// <out>/part-K-of-N/ (a rerun replaces it); `hevsize merge` joins the parts.
+    #[arg(long, value_name = "K/N", conflicts_with = "shards")]
+    pub shard: Option<String>,
+    /// Run one shard of N, K taken from SLURM_ARRAY_TASK_ID (a Slurm job array, --array=0-(N-1))
+    /// or JOB_COMPLETION_INDEX (a Kubernetes Indexed Job).
+    #[arg(long, value_name = "N")]
+    pub shards: Option<usize>,
+    /// Out dir: the report [default: hevsize-out/<plan name>/sweep/], or with a shard the
+    /// directory that holds part-K-of-N/ [default: hevsize-out/<plan name>/sweep-parts/].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print the summary as JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress on stderr.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// Shard reports (part-K-of-N/), or directories that hold them.
+    #[arg(value_name = "DIR", required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Out dir for the merged report [default: hevsize-out/<plan name>/sweep/].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print the summary as JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
 }

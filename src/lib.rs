@@ -25,6 +25,7 @@ pub mod report;
 pub mod sim;
 pub mod sizing;
 pub mod spec;
+pub mod sweep;
 pub mod table;
 pub mod vehicle;
 pub mod wltp;

@@ -35,12 +35,16 @@ fn main() -> ExitCode {
         cli::Command::Power(a) => a.common.json,
         cli::Command::Capacity(a) => a.common.json,
         cli::Command::Validate(_) => false,
+        cli::Command::Sweep(a) => a.json,
+        cli::Command::Merge(a) => a.json,
     };
     let result = match &cli.command {
         cli::Command::Simulate(a) => commands::simulate::run(a),
         cli::Command::Validate(a) => commands::validate::run(a),
         cli::Command::Power(a) => commands::power::run(a),
         cli::Command::Capacity(a) => commands::capacity::run(a),
+        cli::Command::Sweep(a) => commands::sweep::run(a),
+        cli::Command::Merge(a) => commands::merge::run(a),
     };
     match result.and_then(|()| stdout::finish().map_err(Failure::Output)) {
         Ok(()) => ExitCode::SUCCESS,

@@ -2,8 +2,10 @@
 
 pub mod capacity;
 pub mod flags;
+pub mod merge;
 pub mod power;
 pub mod simulate;
+pub mod sweep;
 pub mod validate;
 
 use std::path::{Path, PathBuf};
@@ -33,6 +35,9 @@ pub enum Failure {
     Miss(#[from] TraceMiss),
     #[error("{0}")]
     Infeasible(String),
+    /// Sweep shards that are not every shard of one plan exactly once.
+    #[error("cannot merge: {0}")]
+    Shards(#[from] hevsize::sweep::merge::MergeError),
     /// A report file would hold a NaN or an infinity: a bug, named with its quantity.
     #[error("a report would hold a non-finite number, which is a bug of hevsize: {0}")]
     NonFinite(#[from] NonFinite),
@@ -66,6 +71,7 @@ impl Failure {
             | Failure::Cycle(_)
             | Failure::Usage(_)
             | Failure::Report(_)
+            | Failure::Shards(_)
             | Failure::Output(_) => 2,
             Failure::Miss(_) | Failure::Infeasible(_) | Failure::NonFinite(_) => 3,
         }
@@ -86,6 +92,7 @@ impl Failure {
             Failure::Report(e) => ("report", Some(e.dir.display().to_string()), None, None),
             Failure::Miss(_) => ("trace_miss", None, None, None),
             Failure::Infeasible(_) => ("infeasible", None, None, None),
+            Failure::Shards(_) => ("shards", None, None, None),
             Failure::Output(_) => ("output", None, None, None),
             Failure::NonFinite(e) => (
                 "non_finite",

@@ -1,0 +1,582 @@
+//! The sweep plan: a TOML file naming the vehicles, the cycles, the axes to vary, the evaluation
+//! run at every point and the objectives of the Pareto front. Paths in it (vehicle specs, cycle
+//! CSV files) are relative to the plan file's directory.
+//!
+//! ```toml
+//! name = "table4"                           # names the default out dir
+//! evaluation = "capacity"                   # capacity | power | simulate
+//! vehicles = ["../vehicles/p2_phev.toml"]
+//! cycles = ["wltc_class3b"]                 # built-in names or CSV paths
+//!
+//! [[axes]]
+//! field = "motor.peak_torque_nm"            # any numeric spec field by its dotted path,
+//! scale = [0.75, 1.0, 1.25]                 # or a parameter of the evaluation (capacity_kwh)
+//!
+//! [[axes]]
+//! field = "capacity_kwh"
+//! range = { from = 5.0, to = 40.0, step = 5.0 }   # or values = [...], or scale = [...]
+//!
+//! [[objectives]]
+//! column = "co2_weighted_g_km"              # a result column or an axis field
+//! goal = "minimise"                         # or "maximise"
+//! ```
+
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+use toml::Spanned;
+
+use super::evaluate::Evaluation;
+use super::setting::{SettingError, numeric_field, set_number};
+use crate::cycle::Cycle;
+use crate::report::fingerprint;
+use crate::spec::SpecError;
+
+/// The most values one axis may have, and the most points of a plan.
+pub const MAX_AXIS_VALUES: usize = 100_000;
+pub const MAX_POINTS: usize = 10_000_000;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlanFile {
+    name: Spanned<String>,
+    evaluation: Spanned<String>,
+    vehicles: Spanned<Vec<Spanned<String>>>,
+    cycles: Spanned<Vec<Spanned<String>>>,
+    #[serde(default)]
+    axes: Vec<Spanned<AxisSpec>>,
+    objectives: Spanned<Vec<Spanned<ObjectiveSpec>>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AxisSpec {
+    field: Spanned<String>,
+    values: Option<Spanned<Vec<f64>>>,
+    range: Option<Spanned<RangeSpec>>,
+    scale: Option<Spanned<Vec<f64>>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RangeSpec {
+    from: f64,
+    to: f64,
+    step: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObjectiveSpec {
+    column: Spanned<String>,
+    goal: Spanned<String>,
+}
+
+/// A vehicle of the plan: the spec's text and table, parsed once.
+#[derive(Debug, Clone)]
+pub struct PlanVehicle {
+    /// As written in the plan (the `vehicle` column).
+    pub label: String,
+    /// Resolved against the plan's directory: names the spec in errors and anchors its fuel map.
+    pub path: PathBuf,
+    pub table: toml::Table,
+    /// FNV-1a of the spec file's bytes.
+    pub fingerprint: String,
+}
+
+/// A cycle of the plan.
+#[derive(Debug, Clone)]
+pub struct PlanCycle {
+    /// As written in the plan (the `cycle` column).
+    pub label: String,
+    pub cycle: Cycle,
+    /// `builtin:<name>` or the FNV-1a of the CSV file's bytes.
+    pub identity: String,
+}
+
+/// How an axis gives its values.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AxisValues {
+    /// The field's values.
+    Values(Vec<f64>),
+    /// Multiples of each vehicle's own value of the field.
+    Scale(Vec<f64>),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    /// A spec field's dotted path, or the name of a parameter of the evaluation.
+    pub field: String,
+    /// Whether the field is a parameter of the evaluation ([`Evaluation::parameters`]).
+    pub parameter: bool,
+    pub values: AxisValues,
+    /// The axis's entry in the plan, for errors.
+    pub span: Range<usize>,
+}
+
+impl Axis {
+    pub fn len(&self) -> usize {
+        match &self.values {
+            AxisValues::Values(v) | AxisValues::Scale(v) => v.len(),
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The field's value at index `k` of the axis for a vehicle whose own value is `base`.
+    pub fn value(&self, k: usize, base: Option<f64>) -> f64 {
+        match &self.values {
+            AxisValues::Values(v) => v[k],
+            AxisValues::Scale(f) => f[k] * base.unwrap_or(f64::NAN),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Goal {
+    Minimise,
+    Maximise,
+}
+
+impl Goal {
+    pub fn name(self) -> &'static str {
+        match self {
+            Goal::Minimise => "minimise",
+            Goal::Maximise => "maximise",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "minimise" | "minimize" | "min" => Some(Goal::Minimise),
+            "maximise" | "maximize" | "max" => Some(Goal::Maximise),
+            _ => None,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Objective {
+    pub column: String,
+    pub goal: Goal,
+}
+
+/// A checked plan.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    pub path: PathBuf,
+    pub text: String,
+    pub name: String,
+    pub evaluation: Evaluation,
+    pub vehicles: Vec<PlanVehicle>,
+    pub cycles: Vec<PlanCycle>,
+    pub axes: Vec<Axis>,
+    pub objectives: Vec<Objective>,
+}
+
+/// The plan's error at `span`, as a spec error (the file, line and field named).
+pub(super) fn plan_error(
+    path: &Path,
+    text: &str,
+    span: Option<Range<usize>>,
+    field: &str,
+    message: impl Into<String>,
+) -> SpecError {
+    SpecError {
+        file: path.to_path_buf(),
+        text: text.to_string(),
+        span,
+        field: field.to_string(),
+        message: message.into(),
+    }
+}
+
+/// Reads and checks a plan file.
+pub fn load(path: &Path) -> Result<Plan, SpecError> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        plan_error(
+            path,
+            "",
+            None,
+            "",
+            format!("cannot read the plan file: {e}"),
+        )
+    })?;
+    parse(path, &text)
+}
+
+/// Checks plan text; `path` names it in errors and anchors the relative paths in it.
+pub fn parse(path: &Path, text: &str) -> Result<Plan, SpecError> {
+    let err = |span: Range<usize>, field: &str, message: String| {
+        plan_error(path, text, Some(span), field, message)
+    };
+    let file: PlanFile = toml::from_str(text)
+        .map_err(|e| plan_error(path, text, e.span(), "", e.message().trim().to_string()))?;
+    let dir = path.parent().unwrap_or(Path::new(""));
+
+    let name = file.name.get_ref().clone();
+    if name.is_empty()
+        || !name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+    {
+        return Err(err(
+            file.name.span(),
+            "name",
+            format!(
+                "`{name}` is not a plan name: use letters, digits, `_` and `-` (it names the out dir)"
+            ),
+        ));
+    }
+    let evaluation = Evaluation::parse(file.evaluation.get_ref())
+        .map_err(|m| err(file.evaluation.span(), "evaluation", m))?;
+
+    if file.vehicles.get_ref().is_empty() {
+        return Err(err(
+            file.vehicles.span(),
+            "vehicles",
+            "lists no vehicle".into(),
+        ));
+    }
+    let mut vehicles = Vec::new();
+    for v in file.vehicles.get_ref() {
+        let label = v.get_ref().clone();
+        let resolved = dir.join(&label);
+        let bytes = std::fs::read(&resolved).map_err(|e| {
+            err(
+                v.span(),
+                "vehicles",
+                format!("cannot read the vehicle spec {} (paths are relative to the plan's directory): {e}", resolved.display()),
+            )
+        })?;
+        let spec_text = String::from_utf8_lossy(&bytes).into_owned();
+        // The spec must be good as it is, before any axis changes it.
+        crate::spec::parse(&resolved, &spec_text)?;
+        let table: toml::Table = spec_text.parse().map_err(|e: toml::de::Error| {
+            err(
+                v.span(),
+                "vehicles",
+                format!("{}: {}", resolved.display(), e.message()),
+            )
+        })?;
+        if vehicles.iter().any(|o: &PlanVehicle| o.label == label) {
+            return Err(err(
+                v.span(),
+                "vehicles",
+                format!("`{label}` is listed twice"),
+            ));
+        }
+        vehicles.push(PlanVehicle {
+            label,
+            path: resolved,
+            table,
+            fingerprint: fingerprint(&bytes),
+        });
+    }
+
+    if file.cycles.get_ref().is_empty() {
+        return Err(err(file.cycles.span(), "cycles", "lists no cycle".into()));
+    }
+    let mut cycles = Vec::new();
+    for c in file.cycles.get_ref() {
+        let label = c.get_ref().clone();
+        let resolved = dir.join(&label);
+        let (cycle, identity) = if resolved.is_file() {
+            let bytes = std::fs::read(&resolved).unwrap_or_default();
+            let cycle = Cycle::load(&resolved.to_string_lossy())
+                .map_err(|e| err(c.span(), "cycles", e.to_string()))?;
+            (cycle, fingerprint(&bytes))
+        } else {
+            let cycle = Cycle::load(&label).map_err(|e| {
+                err(
+                    c.span(),
+                    "cycles",
+                    format!("{e} (CSV paths are relative to the plan's directory)"),
+                )
+            })?;
+            (cycle, format!("builtin:{label}"))
+        };
+        if cycles.iter().any(|o: &PlanCycle| o.label == label) {
+            return Err(err(
+                c.span(),
+                "cycles",
+                format!("`{label}` is listed twice"),
+            ));
+        }
+        cycles.push(PlanCycle {
+            label,
+            cycle,
+            identity,
+        });
+    }
+
+    let mut axes: Vec<Axis> = Vec::new();
+    for (i, a) in file.axes.iter().enumerate() {
+        let axis = axis(path, text, i, a, evaluation, &vehicles)?;
+        if axes.iter().any(|o| o.field == axis.field) {
+            return Err(err(
+                a.get_ref().field.span(),
+                &format!("axes[{i}].field"),
+                format!("`{}` has two axes", axis.field),
+            ));
+        }
+        axes.push(axis);
+    }
+
+    let mut objectives: Vec<Objective> = Vec::new();
+    let columns = evaluation.result_columns();
+    for (i, o) in file.objectives.get_ref().iter().enumerate() {
+        let spec = o.get_ref();
+        let column = spec.column.get_ref().clone();
+        if !columns.contains(&column.as_str()) && !axes.iter().any(|a| a.field == column) {
+            return Err(err(
+                spec.column.span(),
+                &format!("objectives[{i}].column"),
+                format!(
+                    "`{column}` is not a column of the `{}` evaluation ({}) nor an axis field",
+                    evaluation.name(),
+                    columns.join(", ")
+                ),
+            ));
+        }
+        let goal = Goal::parse(spec.goal.get_ref()).ok_or_else(|| {
+            err(
+                spec.goal.span(),
+                &format!("objectives[{i}].goal"),
+                format!(
+                    "`{}` is not a goal: use \"minimise\" or \"maximise\"",
+                    spec.goal.get_ref()
+                ),
+            )
+        })?;
+        if objectives.iter().any(|p| p.column == column) {
+            return Err(err(
+                spec.column.span(),
+                &format!("objectives[{i}].column"),
+                format!("`{column}` is named twice"),
+            ));
+        }
+        objectives.push(Objective { column, goal });
+    }
+    if objectives.len() < 2 {
+        return Err(err(
+            file.objectives.span(),
+            "objectives",
+            format!(
+                "names {} objective(s): a Pareto front needs at least two",
+                objectives.len()
+            ),
+        ));
+    }
+
+    let plan = Plan {
+        path: path.to_path_buf(),
+        text: text.to_string(),
+        name,
+        evaluation,
+        vehicles,
+        cycles,
+        axes,
+        objectives,
+    };
+    let count = plan.point_count();
+    if count.is_none_or(|n| n > MAX_POINTS) {
+        return Err(err(
+            0..0,
+            "axes",
+            format!("the plan has more than {MAX_POINTS} points"),
+        ));
+    }
+    plan.check_axis_values()?;
+    Ok(plan)
+}
+
+/// One `[[axes]]` entry, checked against every vehicle.
+fn axis(
+    path: &Path,
+    text: &str,
+    i: usize,
+    a: &Spanned<AxisSpec>,
+    evaluation: Evaluation,
+    vehicles: &[PlanVehicle],
+) -> Result<Axis, SpecError> {
+    let spec = a.get_ref();
+    let at = |what: &str| format!("axes[{i}].{what}");
+    let err = |span: Range<usize>, field: String, message: String| {
+        plan_error(path, text, Some(span), &field, message)
+    };
+    let field = spec.field.get_ref().clone();
+    let parameter = evaluation.parameters().iter().find(|p| p.name == field);
+    for v in vehicles.iter().filter(|_| parameter.is_none()) {
+        let found = numeric_field(&v.table, &field)
+            .map_err(|e| err(spec.field.span(), at("field"), format!("{}: {e}", v.label)))?;
+        if spec.scale.is_some() && found.value.is_none() {
+            return Err(err(
+                spec.field.span(),
+                at("field"),
+                format!(
+                    "`{field}` is not set in {}: a scale axis needs the spec's own value",
+                    v.label
+                ),
+            ));
+        }
+    }
+    let (values, span, what) = match (&spec.values, &spec.range, &spec.scale) {
+        (Some(v), None, None) => (AxisValues::Values(v.get_ref().clone()), v.span(), "values"),
+        (None, Some(r), None) => (
+            AxisValues::Values(
+                range_values(r.get_ref()).map_err(|m| err(r.span(), at("range"), m))?,
+            ),
+            r.span(),
+            "range",
+        ),
+        (None, None, Some(s)) => (AxisValues::Scale(s.get_ref().clone()), s.span(), "scale"),
+        _ => {
+            return Err(err(
+                a.span(),
+                format!("axes[{i}]"),
+                "give exactly one of `values`, `range` and `scale`".into(),
+            ));
+        }
+    };
+    let list = match &values {
+        AxisValues::Values(v) | AxisValues::Scale(v) => v,
+    };
+    if list.is_empty() || list.len() > MAX_AXIS_VALUES {
+        return Err(err(
+            span,
+            at(what),
+            format!("has {} values: give 1 to {MAX_AXIS_VALUES}", list.len()),
+        ));
+    }
+    if let Some(k) = (0..list.len()).find(|&k| list[..k].contains(&list[k])) {
+        return Err(err(span, at(what), format!("{} is given twice", list[k])));
+    }
+    if matches!(values, AxisValues::Scale(_)) && list.iter().any(|&f| f <= 0.0) {
+        return Err(err(span, at(what), "scale factors must be > 0".into()));
+    }
+    if let Some(p) = parameter {
+        if matches!(values, AxisValues::Scale(_)) {
+            return Err(err(
+                span,
+                at(what),
+                format!(
+                    "`{}` is a parameter of the evaluation, not a spec field: give `values` or `range`",
+                    p.name
+                ),
+            ));
+        }
+        if let Some(&bad) = list.iter().find(|&&v| !(v >= p.min && v <= p.max)) {
+            return Err(err(
+                span,
+                at(what),
+                format!(
+                    "{bad} is out of range: `{}`, {}, must be in [{}, {}]",
+                    p.name, p.doc, p.min, p.max
+                ),
+            ));
+        }
+    }
+    Ok(Axis {
+        field,
+        parameter: parameter.is_some(),
+        values,
+        span: a.span(),
+    })
+}
+
+/// `from`, `from + step`, ... up to `to` (included when on the grid, to 1e-9 of a step).
+fn range_values(r: &RangeSpec) -> Result<Vec<f64>, String> {
+    if !(r.step > 0.0 && r.to >= r.from && r.step.is_finite() && r.from.is_finite()) {
+        return Err(format!(
+            "from {} to {} in steps of {}: needs step > 0 and to >= from",
+            r.from, r.to, r.step
+        ));
+    }
+    let steps = ((r.to - r.from) / r.step + 1e-9).floor();
+    if steps >= MAX_AXIS_VALUES as f64 {
+        return Err(format!("has more than {MAX_AXIS_VALUES} values"));
+    }
+    Ok((0..=steps as usize)
+        .map(|k| r.from + k as f64 * r.step)
+        .collect())
+}
+
+impl Plan {
+    /// vehicles x cycles x the axes' lengths, `None` past `usize`.
+    pub fn point_count(&self) -> Option<usize> {
+        self.axes
+            .iter()
+            .try_fold(self.vehicles.len() * self.cycles.len(), |n, a| {
+                n.checked_mul(a.len())
+            })
+    }
+
+    /// The spec table of vehicle `v` with the axes set to `values`, or the setting's error.
+    pub fn spec_table(
+        &self,
+        v: usize,
+        values: &[f64],
+    ) -> Result<toml::Table, (usize, SettingError)> {
+        let mut table = self.vehicles[v].table.clone();
+        for (k, (axis, &value)) in self.axes.iter().zip(values).enumerate() {
+            if axis.parameter {
+                continue;
+            }
+            set_number(&mut table, &axis.field, value).map_err(|e| (k, e))?;
+        }
+        Ok(table)
+    }
+
+    /// The base value of an axis's field for vehicle `v` (`None` for an optional field left out).
+    pub fn base_value(&self, v: usize, axis: usize) -> Option<f64> {
+        if self.axes[axis].parameter {
+            return None;
+        }
+        numeric_field(&self.vehicles[v].table, &self.axes[axis].field)
+            .ok()
+            .and_then(|f| f.value)
+    }
+
+    /// The error of an axis, for a value that does not fit it.
+    pub fn axis_error(&self, axis: usize, message: String) -> SpecError {
+        plan_error(
+            &self.path,
+            &self.text,
+            Some(self.axes[axis].span.clone()),
+            &format!("axes[{axis}]"),
+            message,
+        )
+    }
+
+    /// Every value of every axis, one at a time on each vehicle, through the spec's checks:
+    /// a value out of a field's range is told with the axis's line before anything runs.
+    fn check_axis_values(&self) -> Result<(), SpecError> {
+        for v in 0..self.vehicles.len() {
+            for (k, axis) in self.axes.iter().enumerate().filter(|(_, a)| !a.parameter) {
+                let base = self.base_value(v, k);
+                for i in 0..axis.len() {
+                    let value = axis.value(i, base);
+                    let mut table = self.vehicles[v].table.clone();
+                    set_number(&mut table, &axis.field, value).map_err(|e| {
+                        self.axis_error(k, format!("{}: {e}", self.vehicles[v].label))
+                    })?;
+                    let text = toml::to_string(&table).expect("a spec table serialises");
+                    crate::spec::parse(&self.vehicles[v].path, &text).map_err(|e| {
+                        self.axis_error(
+                            k,
+                            format!(
+                                "`{}` = {value} on {}: `{}`: {}",
+                                axis.field, self.vehicles[v].label, e.field, e.message
+                            ),
+                        )
+                    })?;
+                }
+            }
+        }
+        Ok(())
+    }
+}

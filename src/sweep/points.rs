@@ -1,0 +1,138 @@
+//! The points of a plan: every combination of vehicle, cycle and axis values, each with a
+//! stable id (the FNV-1a 64 hash of its canonical inputs), sorted by id.
+
+use super::plan::Plan;
+use crate::report::fingerprint;
+use crate::spec::SpecError;
+use crate::vehicle::Vehicle;
+
+/// One point of the design space.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Point {
+    /// 16 hex digits.
+    pub id: String,
+    pub vehicle: usize,
+    pub cycle: usize,
+    /// The value of each axis's field, in the plan's axis order.
+    pub values: Vec<f64>,
+}
+
+/// The canonical inputs of a point, which its id hashes: the evaluation, the vehicle spec's and
+/// the cycle's identities (their bytes' hashes, or a built-in cycle's name) and the fields set,
+/// sorted by path, with their values written exactly (shortest round-trip form).
+fn canonical(plan: &Plan, vehicle: usize, cycle: usize, values: &[f64]) -> String {
+    let mut fields: Vec<(&str, f64)> = plan
+        .axes
+        .iter()
+        .zip(values)
+        .map(|(a, &v)| (a.field.as_str(), v))
+        .collect();
+    fields.sort_by(|a, b| a.0.cmp(b.0));
+    let mut s = format!(
+        "hevsize sweep point 1\nevaluation={}\nvehicle={}\ncycle={}\n",
+        plan.evaluation.name(),
+        plan.vehicles[vehicle].fingerprint,
+        plan.cycles[cycle].identity
+    );
+    for (f, v) in fields {
+        s.push_str(&format!("{f}={v:?}\n"));
+    }
+    s
+}
+
+/// Every point of the plan, sorted by id. Two points with the same inputs (the same spec file
+/// listed under two names) are an error.
+pub fn expand(plan: &Plan) -> Result<Vec<Point>, SpecError> {
+    let n = plan.point_count().unwrap_or(0);
+    let mut points = Vec::with_capacity(n);
+    let lens: Vec<usize> = plan.axes.iter().map(|a| a.len()).collect();
+    for vehicle in 0..plan.vehicles.len() {
+        let bases: Vec<Option<f64>> = (0..plan.axes.len())
+            .map(|k| plan.base_value(vehicle, k))
+            .collect();
+        for cycle in 0..plan.cycles.len() {
+            let mut index = vec![0usize; lens.len()];
+            loop {
+                let values: Vec<f64> = plan
+                    .axes
+                    .iter()
+                    .zip(&index)
+                    .zip(&bases)
+                    .map(|((a, &i), &b)| a.value(i, b))
+                    .collect();
+                let id = fingerprint(canonical(plan, vehicle, cycle, &values).as_bytes());
+                points.push(Point {
+                    id: id.trim_start_matches("fnv1a64:").to_string(),
+                    vehicle,
+                    cycle,
+                    values,
+                });
+                // The next index, the last axis fastest.
+                let Some(k) = (0..lens.len()).rev().find(|&k| index[k] + 1 < lens[k]) else {
+                    break;
+                };
+                index[k] += 1;
+                index[k + 1..].iter_mut().for_each(|i| *i = 0);
+            }
+        }
+    }
+    points.sort_by(|a, b| a.id.cmp(&b.id));
+    if let Some(w) = points.windows(2).find(|w| w[0].id == w[1].id) {
+        return Err(super::plan::plan_error(
+            &plan.path,
+            &plan.text,
+            None,
+            "vehicles",
+            format!(
+                "two points have the same inputs (id {}): {} and {} are the same spec",
+                w[0].id, plan.vehicles[w[0].vehicle].label, plan.vehicles[w[1].vehicle].label
+            ),
+        ));
+    }
+    Ok(points)
+}
+
+/// The plan's digest: its text and the ids of all its points (which hash the specs and cycles).
+pub fn plan_digest(plan: &Plan, points: &[Point]) -> String {
+    let mut s = plan.text.clone();
+    for p in points {
+        s.push('\n');
+        s.push_str(&p.id);
+    }
+    fingerprint(s.as_bytes())
+}
+
+/// The point's vehicle: the spec with the axes' fields set, checked by the spec's own rules,
+/// its fuel map resolved beside the original spec. An error names the plan, the point and the
+/// spec's field and complaint.
+pub fn vehicle(plan: &Plan, point: &Point) -> Result<Vehicle, SpecError> {
+    let spec = &plan.vehicles[point.vehicle];
+    let assignments = || {
+        plan.axes
+            .iter()
+            .zip(&point.values)
+            .map(|(a, v)| format!("{} = {v}", a.field))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let table = plan
+        .spec_table(point.vehicle, &point.values)
+        .map_err(|(k, e)| plan.axis_error(k, e.to_string()))?;
+    let text = toml::to_string(&table).expect("a spec table serialises");
+    crate::spec::parse(&spec.path, &text).map_err(|e| {
+        super::plan::plan_error(
+            &plan.path,
+            &plan.text,
+            None,
+            &e.field,
+            format!(
+                "point {} ({} on {}): `{}`: {}",
+                point.id,
+                assignments(),
+                spec.label,
+                e.field,
+                e.message
+            ),
+        )
+    })
+}

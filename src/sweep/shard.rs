@@ -1,0 +1,179 @@
+//! Shards of a sweep: shard `K` of `N` runs the points at positions `i` with `i mod N = K` in
+//! the point list sorted by id, so a shard holds the same points on every machine and rerun.
+//! Each shard's report `part-K-of-N/` holds its `points.csv` and a manifest.
+
+use serde::{Deserialize, Serialize};
+
+/// The manifest of a shard's report.
+pub const MANIFEST: &str = "manifest.toml";
+/// The points of a report, one row each, sorted by id.
+pub const POINTS: &str = "points.csv";
+/// The most shards of a sweep.
+pub const MAX_SHARDS: usize = 100_000;
+
+/// Shard `index` of `count`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl Shard {
+    pub fn new(index: usize, count: usize) -> Result<Self, String> {
+        if count == 0 || count > MAX_SHARDS {
+            return Err(format!("{count} shards: give 1 to {MAX_SHARDS} shards"));
+        }
+        if index >= count {
+            return Err(format!(
+                "shard {index} of {count}: shards are numbered 0 to {}",
+                count - 1
+            ));
+        }
+        Ok(Self { index, count })
+    }
+
+    /// `K/N`, as `--shard` takes it.
+    pub fn parse(s: &str) -> Result<Self, String> {
+        let bad = || format!("`{s}` is not a shard: give K/N, e.g. 0/3 (shards 0 to N-1)");
+        let (k, n) = s.split_once('/').ok_or_else(bad)?;
+        let k = k.trim().parse().map_err(|_| bad())?;
+        let n = n.trim().parse().map_err(|_| bad())?;
+        Self::new(k, n)
+    }
+
+    /// The shard's index from a batch engine's environment: `SLURM_ARRAY_TASK_ID` (a Slurm job
+    /// array) or `JOB_COMPLETION_INDEX` (a Kubernetes Indexed Job), with `count` shards.
+    pub fn from_environment(
+        count: usize,
+        slurm_array_task_id: Option<&str>,
+        job_completion_index: Option<&str>,
+    ) -> Result<Self, String> {
+        let parse = |name: &str, v: &str| {
+            v.trim()
+                .parse::<usize>()
+                .map_err(|_| format!("{name}={v} is not a shard index (a whole number from 0)"))
+        };
+        let index = match (slurm_array_task_id, job_completion_index) {
+            (Some(a), Some(b)) => {
+                let (a, b) = (
+                    parse("SLURM_ARRAY_TASK_ID", a)?,
+                    parse("JOB_COMPLETION_INDEX", b)?,
+                );
+                if a != b {
+                    return Err(format!(
+                        "SLURM_ARRAY_TASK_ID={a} and JOB_COMPLETION_INDEX={b} disagree: unset one or give --shard K/N"
+                    ));
+                }
+                a
+            }
+            (Some(a), None) => parse("SLURM_ARRAY_TASK_ID", a)?,
+            (None, Some(b)) => parse("JOB_COMPLETION_INDEX", b)?,
+            (None, None) => {
+                return Err(format!(
+                    "--shards {count} takes the shard index from SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX, and neither is set: give --shard K/{count}"
+                ));
+            }
+        };
+        Self::new(index, count).map_err(|e| {
+            format!(
+                "{e} (the index comes from the environment: a Slurm array must be --array=0-{})",
+                count - 1
+            )
+        })
+    }
+
+    /// Whether the point at `position` of the sorted point list is this shard's.
+    pub fn holds(self, position: usize) -> bool {
+        position % self.count == self.index
+    }
+
+    /// `part-K-of-N`.
+    pub fn dir_name(self) -> String {
+        format!("part-{}-of-{}", self.index, self.count)
+    }
+}
+
+/// What identifies a plan's report: the same in every shard and in the merged summary.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PlanInfo {
+    pub name: String,
+    /// FNV-1a 64 of the plan's text and its points' ids (which hash the specs and cycles).
+    pub digest: String,
+    pub hevsize_version: String,
+    pub evaluation: String,
+    /// Points of the whole plan.
+    pub points: usize,
+    /// The columns of `points.csv`.
+    pub columns: Vec<String>,
+    pub objectives: Vec<ObjectiveInfo>,
+}
+
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ObjectiveInfo {
+    pub column: String,
+    pub goal: String,
+}
+
+/// A shard's manifest.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Manifest {
+    pub shard: usize,
+    pub shards: usize,
+    pub plan: PlanInfo,
+    /// The ids of the shard's points, in order.
+    pub point_ids: Vec<String>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_k_of_n_and_refuses_out_of_range() {
+        assert_eq!(Shard::parse("2/7"), Ok(Shard { index: 2, count: 7 }));
+        assert!(Shard::parse("7/7").unwrap_err().contains("numbered 0 to 6"));
+        assert!(Shard::parse("0/0").is_err());
+        assert!(Shard::parse("1-3").unwrap_err().contains("K/N"));
+    }
+
+    #[test]
+    fn index_from_slurm_or_kubernetes() {
+        assert_eq!(
+            Shard::from_environment(3, Some("2"), None),
+            Ok(Shard { index: 2, count: 3 })
+        );
+        assert_eq!(
+            Shard::from_environment(3, None, Some("0")),
+            Ok(Shard { index: 0, count: 3 })
+        );
+        assert_eq!(
+            Shard::from_environment(3, Some("1"), Some("1")),
+            Ok(Shard { index: 1, count: 3 })
+        );
+        assert!(
+            Shard::from_environment(3, Some("1"), Some("2"))
+                .unwrap_err()
+                .contains("disagree")
+        );
+        assert!(
+            Shard::from_environment(3, Some("3"), None)
+                .unwrap_err()
+                .contains("--array=0-2")
+        );
+        assert!(
+            Shard::from_environment(3, None, None)
+                .unwrap_err()
+                .contains("neither is set")
+        );
+        assert!(Shard::from_environment(3, Some("x"), None).is_err());
+    }
+
+    #[test]
+    fn shards_partition_the_positions() {
+        let shards: Vec<Shard> = (0..7).map(|k| Shard::new(k, 7).unwrap()).collect();
+        for i in 0..100 {
+            assert_eq!(shards.iter().filter(|s| s.holds(i)).count(), 1);
+            assert!(shards[i % 7].holds(i));
+        }
+    }
+}
