@@ -9,7 +9,7 @@ use crate::vehicle::Vehicle;
 /// One point of the design space.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Point {
-    /// 16 hex digits.
+    /// `fnv1a64:` and 16 hex digits (never read as a number, unlike `1e5...`).
     pub id: String,
     pub vehicle: usize,
     pub cycle: usize,
@@ -60,9 +60,8 @@ pub fn expand(plan: &Plan) -> Result<Vec<Point>, SpecError> {
                     .zip(&bases)
                     .map(|((a, &i), &b)| a.value(i, b))
                     .collect();
-                let id = fingerprint(canonical(plan, vehicle, cycle, &values).as_bytes());
                 points.push(Point {
-                    id: id.trim_start_matches("fnv1a64:").to_string(),
+                    id: fingerprint(canonical(plan, vehicle, cycle, &values).as_bytes()),
                     vehicle,
                     cycle,
                     values,

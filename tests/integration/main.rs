@@ -12,6 +12,7 @@ mod scale;
 mod simulate;
 mod soc_window;
 mod sweep;
+mod sweep_scale;
 
 /// Asserts that two report directories hold the same `files` files, byte for byte, besides the
 /// marker `.hevsize-report` that each holds (it names the out dir in the command line).
