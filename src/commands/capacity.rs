@@ -18,7 +18,9 @@ use hevsize::sizing::ev_performance::{
 use hevsize::sizing::pack::{PackDesign, design_pack};
 use hevsize::wltp::cd_cs::{CdCsTest, OvcResults, PhaseResult};
 
-use super::flags::{MAX_CO2_G_KM, between, list_between, number, positive_up_to};
+use hevsize::spec::show;
+
+use super::flags::{MAX_CO2_G_KM, between, list_between, positive_up_to};
 use super::{Failure, Header, Progress, finish, load, open_out_dir, out_dir, to_toml};
 use crate::cli::CapacityArgs;
 
@@ -112,7 +114,7 @@ fn check_args(a: &CapacityArgs) -> Result<(), Failure> {
 fn capacity_failure(e: CapacityError) -> Failure {
     Failure::Infeasible(format!(
         "the CD+CS test with a {} kWh battery: {}",
-        number(e.capacity_kwh),
+        show(e.capacity_kwh),
         e.source
     ))
 }

@@ -5,6 +5,8 @@
 //! CO2 figure), and every grid or list a bounded size, so that a typo cannot start hours of
 //! work or a panic deep in a pipeline.
 
+use hevsize::spec::show;
+
 use super::Failure;
 
 /// The most cells of the `power` recovery map (power steps times base-speed steps). The default
@@ -27,19 +29,9 @@ pub const MAX_CO2_G_KM: f64 = 1000.0;
 /// above fuel and never uses the EM; the tuners search far below.
 pub const MAX_EQUIVALENCE_FACTOR: f64 = 100.0;
 
-/// A number as a person reads it: as typed for ordinary magnitudes, in scientific notation for
-/// huge or tiny ones (`1e308`, not 309 digits).
-pub fn number(v: f64) -> String {
-    if v != 0.0 && v.is_finite() && !(1e-4..1e7).contains(&v.abs()) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
-}
-
 /// The refusal of a flag's value.
 pub fn refuse(flag: &str, v: f64, valid: &str) -> Failure {
-    Failure::Usage(format!("--{flag} {}: must be {valid}", number(v)))
+    Failure::Usage(format!("--{flag} {}: must be {valid}", show(v)))
 }
 
 /// `v` must lie in `(0, max]`, in `unit`.
@@ -47,7 +39,7 @@ pub fn positive_up_to(flag: &str, v: f64, max: f64, unit: &str) -> Result<(), Fa
     if v.is_finite() && v > 0.0 && v <= max {
         Ok(())
     } else {
-        Err(refuse(flag, v, &format!("in (0, {}] {unit}", number(max))))
+        Err(refuse(flag, v, &format!("in (0, {}] {unit}", show(max))))
     }
 }
 
@@ -59,7 +51,7 @@ pub fn between(flag: &str, v: f64, min: f64, max: f64, unit: &str) -> Result<(),
         Err(refuse(
             flag,
             v,
-            &format!("in [{}, {}] {unit}", number(min), number(max)),
+            &format!("in [{}, {}] {unit}", show(min), show(max)),
         ))
     }
 }
@@ -98,17 +90,6 @@ pub fn grid(min: f64, max: f64, step: f64) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn numbers_read_as_typed_or_in_scientific_notation() {
-        assert_eq!(number(0.4), "0.4");
-        assert_eq!(number(-5.0), "-5");
-        assert_eq!(number(60.0), "60");
-        assert_eq!(number(1e6), "1000000");
-        assert_eq!(number(1e308), "1e308");
-        assert_eq!(number(1e-6), "1e-6");
-        assert_eq!(number(f64::NAN), "NaN");
-    }
 
     #[test]
     fn grid_counts_its_ends() {

@@ -16,9 +16,11 @@ use hevsize::sizing::power::{
 };
 use hevsize::wltp::charge_sustaining::TuneError;
 
+use hevsize::spec::show;
+
 use super::flags::{
     MAX_EM_POWER_KW, MAX_EM_SPEED_RPM, MAX_RECOVERY_MAP_CELLS, grid, grid_len, list_between,
-    number, positive_up_to, refuse,
+    positive_up_to, refuse,
 };
 use super::{Failure, Header, Progress, finish, load, open_out_dir, out_dir, to_toml};
 use crate::cli::PowerArgs;
@@ -120,13 +122,13 @@ fn check_args(a: &PowerArgs) -> Result<(), Failure> {
     if cells > MAX_RECOVERY_MAP_CELLS {
         return Err(Failure::Usage(format!(
             "the recovery map of --power-step-kw {} to --power-max-kw {} by --speed-step-rpm {} from --speed-min-rpm {} to --speed-max-rpm {} has {} cells, at most {} are allowed: take coarser steps",
-            number(a.power_step_kw),
-            number(a.power_max_kw),
-            number(a.speed_step_rpm),
-            number(a.speed_min_rpm),
-            number(a.speed_max_rpm),
-            number(cells),
-            number(MAX_RECOVERY_MAP_CELLS)
+            show(a.power_step_kw),
+            show(a.power_max_kw),
+            show(a.speed_step_rpm),
+            show(a.speed_min_rpm),
+            show(a.speed_max_rpm),
+            show(cells),
+            show(MAX_RECOVERY_MAP_CELLS)
         )));
     }
     list_between(

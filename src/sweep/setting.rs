@@ -4,7 +4,15 @@
 
 /// The optional numeric fields of the spec (README, "Vehicle spec"): an axis may set them on a
 /// spec that leaves them out. Whether each is an integer.
-const OPTIONAL_NUMERIC: [(&str, bool); 8] = [
+const OPTIONAL_NUMERIC: [(&str, bool); 16] = [
+    ("body.drag_coefficient", false),
+    ("body.frontal_area_m2", false),
+    ("body.rolling_resistance", false),
+    ("body.air_density_kg_m3", false),
+    ("body.road_load.f0_n", false),
+    ("body.road_load.f1_n_per_kmh", false),
+    ("body.road_load.f2_n_per_kmh2", false),
+    ("body.road_load.test_mass_kg", false),
     ("battery.cells_in_series", true),
     ("battery.cells_in_parallel", false),
     ("battery.pack_voltage_v", false),
@@ -91,8 +99,8 @@ pub fn set_number(table: &mut toml::Table, path: &str, value: f64) -> Result<(),
     let last = parts.pop().unwrap_or_default();
     let mut current = table;
     for part in parts {
-        // numeric_field found the tables of the path, or the field is optional in a section
-        // every spec has.
+        // numeric_field found the tables of the path, or the field is optional (in a section
+        // every spec has, or in `[body.road_load]`, which is created).
         current = current
             .entry(part)
             .or_insert_with(|| toml::Value::Table(toml::Table::new()))

@@ -161,6 +161,8 @@ struct SpecCase {
     field: &'static str,
     /// A phrase of the message.
     says: &'static str,
+    /// More replacements, made after `from` -> `to` (their point is found with [`At::Text`]).
+    also: Vec<(&'static str, &'static str)>,
 }
 
 impl SpecCase {
@@ -173,7 +175,12 @@ impl SpecCase {
             at: At::InReplacement(to),
             field,
             says,
+            also: Vec::new(),
         }
+    }
+
+    fn also(self, also: Vec<(&'static str, &'static str)>) -> Self {
+        SpecCase { also, ..self }
     }
 
     fn at(self, at: At) -> Self {
@@ -199,7 +206,10 @@ fn spec_case(case: SpecCase) {
 /// spec.
 fn spec_case_with_files(case: SpecCase, files: &[(&str, &str)]) {
     let base = shipped(case.base);
-    let text = mutate_text(&base, case.from, case.to);
+    let text = case.also.iter().fold(
+        mutate_text(&base, case.from, case.to),
+        |text, (from, to)| mutate_text(&text, from, to),
+    );
     let line = match case.at {
         At::InReplacement(part) => {
             let within = case
@@ -325,7 +335,7 @@ fn negative_mass() {
         "mass_kg = 3000.0",
         "mass_kg = -3000.0",
         "body.mass_kg",
-        "must be > 0",
+        "must be in [50, 100000]",
     ));
 }
 
@@ -335,7 +345,7 @@ fn zero_wheel_radius() {
         "wheel_radius_m = 0.35",
         "wheel_radius_m = 0.0",
         "body.wheel_radius_m",
-        "must be > 0",
+        "must be in [0.1, 2]",
     ));
 }
 
@@ -372,7 +382,7 @@ fn efficiency_above_one() {
             "0.975, 0.975, 0.985, 0.975",
             "0.975, 0.975, 1.05, 0.975",
             "transmission.gear_efficiencies[5]",
-            "1.05 is out of range: must be in (0, 1]",
+            "1.05 is out of range: must be in [0.5, 1]",
         )
         .at(At::InReplacement("1.05")),
     );
@@ -384,7 +394,7 @@ fn efficiency_of_zero() {
         "final_drive_efficiency = 0.98",
         "final_drive_efficiency = 0.0",
         "transmission.final_drive_efficiency",
-        "must be in (0, 1]",
+        "0 is out of range: must be in [0.5, 1]",
     ));
 }
 
@@ -476,7 +486,7 @@ fn one_torque_grid_point() {
         "torque_grid_points = 41",
         "torque_grid_points = 1",
         "ecms.torque_grid_points",
-        "from 3 to 2001",
+        "1 is out of range: must be a whole number in [3, 2001]",
     ));
 }
 
@@ -782,7 +792,7 @@ fn zero_cell_capacity() {
         "capacity_ah = 5.0",
         "capacity_ah = 0.0",
         "battery.cell.capacity_ah",
-        "0 is out of range: must be > 0",
+        "0 is out of range: must be in [0.1, 2000]",
     ));
 }
 
@@ -793,7 +803,7 @@ fn zero_pack_capacity() {
             "pack_capacity_kwh = 25.0",
             "pack_capacity_kwh = 0.0",
             "battery.pack_capacity_kwh",
-            "0 is out of range: must be > 0",
+            "0 is out of range: must be in [0.05, 2000]",
         )
         .phev(),
     );
@@ -802,11 +812,137 @@ fn zero_pack_capacity() {
 #[test]
 fn negative_frontal_area() {
     spec_case(SpecCase::new(
-        "frontal_area_m2 = 1.9",
-        "frontal_area_m2 = -1.9",
+        "frontal_area_m2 = 4.6",
+        "frontal_area_m2 = -4.6",
         "body.frontal_area_m2",
-        "-1.9 is out of range: must be > 0",
+        "-4.6 is out of range: must be in [0.3, 20]",
     ));
+}
+
+/// Both road-load forms' names, as every road-load form error gives them.
+const ROAD_LOAD_FORMS: &str = "give exactly one road-load form: either `drag_coefficient`, `frontal_area_m2` and `rolling_resistance` (with `air_density_kg_m3`), or a `[body.road_load]` table with `f0_n`, `f1_n_per_kmh`, `f2_n_per_kmh2` and `test_mass_kg`";
+
+/// The shipped body's coefficients (as `validate` prints them, rounded) before `[transmission]`.
+const ROAD_LOAD_TABLE: &str = "\n[body.road_load]\nf0_n = 382.59\nf1_n_per_kmh = 0.0\nf2_n_per_kmh2 = 0.0673\ntest_mass_kg = 3000.0\n\n[transmission]\n";
+
+/// The rest of the shipped body's c_d, A and k_r form, after `drag_coefficient` is removed.
+const REST_OF_DRAG_AND_ROLLING: [(&str, &str); 2] = [
+    ("frontal_area_m2 = 4.6", ""),
+    ("rolling_resistance = 0.013", ""),
+];
+
+#[test]
+fn both_road_load_forms() {
+    for says in [
+        "both forms are given (`body.drag_coefficient` and `[body.road_load]`)",
+        ROAD_LOAD_FORMS,
+    ] {
+        spec_case(
+            SpecCase::new(
+                "\n[transmission]\n",
+                ROAD_LOAD_TABLE,
+                "body.road_load",
+                says,
+            )
+            .at(At::Text("[body.road_load]")),
+        );
+    }
+}
+
+#[test]
+fn neither_road_load_form() {
+    for says in ["no road load", ROAD_LOAD_FORMS] {
+        spec_case(
+            SpecCase::new("drag_coefficient = 0.316", "", "body", says)
+                .at(At::Text("[body]"))
+                .also(REST_OF_DRAG_AND_ROLLING.to_vec()),
+        );
+    }
+}
+
+#[test]
+fn part_of_the_drag_and_rolling_form() {
+    spec_case(
+        SpecCase::new(
+            "frontal_area_m2 = 4.6",
+            "",
+            "body.frontal_area_m2",
+            ROAD_LOAD_FORMS,
+        )
+        .at(At::Text("[body]")),
+    );
+}
+
+#[test]
+fn drag_and_rolling_form_without_air_density() {
+    spec_case(
+        SpecCase::new(
+            "air_density_kg_m3 = 1.2",
+            "",
+            "body.air_density_kg_m3",
+            "missing: the drag_coefficient form needs the air density",
+        )
+        .at(At::Text("[body]")),
+    );
+}
+
+#[test]
+fn air_density_with_road_load_coefficients() {
+    let mut more = REST_OF_DRAG_AND_ROLLING.to_vec();
+    more.push(("\n[transmission]\n", ROAD_LOAD_TABLE));
+    spec_case(
+        SpecCase::new(
+            "drag_coefficient = 0.316",
+            "",
+            "body.air_density_kg_m3",
+            "1.2 is not used with `[body.road_load]`",
+        )
+        .at(At::Text("air_density_kg_m3 = 1.2"))
+        .also(more),
+    );
+}
+
+#[test]
+fn road_load_coefficients_out_of_range() {
+    for (from, to, field, says) in [
+        (
+            "f2_n_per_kmh2 = 0.0673",
+            "f2_n_per_kmh2 = 0.0",
+            "body.road_load.f2_n_per_kmh2",
+            "0 is out of range: must be in (0, 1]",
+        ),
+        (
+            "f0_n = 382.59",
+            "f0_n = -382.59",
+            "body.road_load.f0_n",
+            "-382.59 is out of range: must be in (0, 100000]",
+        ),
+        (
+            "test_mass_kg = 3000.0",
+            "test_mass_kg = 0.0",
+            "body.road_load.test_mass_kg",
+            "0 is out of range: must be in [50, 100000]",
+        ),
+        // f0 - f1^2 / 4 f2 < 0: the road load would be negative around 300 km/h.
+        (
+            "f1_n_per_kmh = 0.0",
+            "f1_n_per_kmh = -40.0",
+            "body.road_load.f1_n_per_kmh",
+            "above -2 sqrt(f0 f2) = -10.1486, so that the road load stays positive",
+        ),
+    ] {
+        let mut more = REST_OF_DRAG_AND_ROLLING.to_vec();
+        more.extend([
+            ("air_density_kg_m3 = 1.2", ""),
+            ("\n[transmission]\n", ROAD_LOAD_TABLE),
+            (from, to),
+        ]);
+        spec_case(
+            SpecCase::new("drag_coefficient = 0.316", "", field, says)
+                .at(At::Text(to))
+                .also(more),
+        );
+    }
 }
 
 #[test]
@@ -815,7 +951,7 @@ fn negative_rolling_resistance() {
         "rolling_resistance = 0.013",
         "rolling_resistance = -0.013",
         "body.rolling_resistance",
-        "-0.013 is out of range: must be >= 0",
+        "-0.013 is out of range: must be in [0, 0.1]",
     ));
 }
 
@@ -849,7 +985,7 @@ fn positive_motoring_torque() {
             "torque_nm = [-20.5,",
             "torque_nm = [20.5,",
             "engine.motoring.torque_nm[0]",
-            "20.5 is out of range: must be < 0 (a drag torque)",
+            "20.5 is out of range: must be in [-2000, 0) (a drag torque",
         )
         .at(At::InReplacement("20.5")),
     );
@@ -962,23 +1098,6 @@ fn fuel_map_torque_axis_not_increasing() {
             "must be strictly increasing",
         )
         .at(At::InReplacement("150.0")),
-    );
-}
-
-#[test]
-fn fuel_map_csv_ragged_row() {
-    // The spec names the CSV at its `csv` line; the message names the CSV's own line.
-    let csv =
-        "# a comment\nspeed_rpm,10,150,300\n1250,0.3,1.5,2.8\n2500,0.6,3.0\n4250.4,1.2,5.0,9.0\n";
-    spec_case_with_files(
-        SpecCase::new(
-            FUEL_MAP_CSV_LINE,
-            "csv = \"ragged.csv\"",
-            "engine.fuel_map.csv",
-            "ragged.csv:4: 2 values for 3 torques in the header",
-        )
-        .at(At::InReplacement("\"ragged.csv\"")),
-        &[("ragged.csv", csv)],
     );
 }
 
@@ -1238,10 +1357,10 @@ fn negative_co2_target() {
 
 #[test]
 fn discharge_limit_below_the_auxiliary_draw() {
-    // 0.001 C of 50 Ah is 0.05 A: not even the auxiliaries can be carried.
+    // 0.1 C of 50 Ah is 5 A, about 200 W: not even the auxiliaries can be carried.
     spec_case(SpecCase::new(
         "max_discharge_c_rate = 15.0",
-        "max_discharge_c_rate = 0.001",
+        "max_discharge_c_rate = 0.1",
         "battery.max_discharge_c_rate",
         "the auxiliaries and the idling EM draw",
     ));

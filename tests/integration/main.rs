@@ -3,16 +3,21 @@
 mod bad_input;
 mod capacity;
 mod flags;
+mod fuel_map_csv;
+mod golden;
 mod misses;
 #[cfg(target_os = "linux")]
 mod out_dir;
 mod power;
 mod properties;
+mod road_load;
 mod scale;
 mod simulate;
 mod soc_window;
+mod spec_mutations;
 mod sweep;
 mod sweep_scale;
+mod validation_doc;
 
 /// Asserts that two report directories hold the same `files` files, byte for byte, besides the
 /// marker `.hevsize-report` that each holds (it names the out dir in the command line).
@@ -69,4 +74,27 @@ pub fn run_report(
         .unwrap()
         .parse()
         .unwrap()
+}
+
+/// The non-finite floats of a parsed report, each as `path = value`.
+pub fn non_finite_floats(report: &toml::Table) -> Vec<String> {
+    fn walk(value: &toml::Value, path: &str, out: &mut Vec<String>) {
+        match value {
+            toml::Value::Float(f) if !f.is_finite() => out.push(format!("{path} = {f}")),
+            toml::Value::Array(a) => {
+                for (i, v) in a.iter().enumerate() {
+                    walk(v, &format!("{path}[{i}]"), out);
+                }
+            }
+            toml::Value::Table(t) => {
+                for (k, v) in t {
+                    walk(v, &format!("{path}.{k}"), out);
+                }
+            }
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    walk(&toml::Value::Table(report.clone()), "", &mut out);
+    out
 }
