@@ -384,8 +384,10 @@ pub fn parse(path: &Path, text: &str) -> Result<Plan, SpecError> {
     };
     let count = plan.point_count();
     if count.is_none_or(|n| n > MAX_POINTS) {
-        return Err(err(
-            0..0,
+        return Err(plan_error(
+            path,
+            text,
+            None,
             "axes",
             format!("the plan has more than {MAX_POINTS} points"),
         ));

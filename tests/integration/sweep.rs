@@ -618,6 +618,10 @@ fn bad_plans_name_the_file_line_and_axis() {
         "{e}"
     );
     let e = bad_plan(&format!(
+        "{head}\n[[axes]]\nfield = \"body.mass_kg\"\nrange = {{ from = 2000.0, to = 3999.0, step = 0.5 }}\n\n[[axes]]\nfield = \"auxiliary.power_w\"\nrange = {{ from = 100.0, to = 3099.0, step = 1.0 }}\n{OBJECTIVES}"
+    ));
+    assert!(e.contains("more than 10000000 points"), "{e}");
+    let e = bad_plan(&format!(
         "{}{OBJECTIVES}",
         head.replace("[VEHICLE]", "[\"nowhere.toml\"]")
     ));
