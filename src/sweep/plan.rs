@@ -215,7 +215,6 @@ pub fn parse(path: &Path, text: &str) -> Result<Plan, SpecError> {
     };
     let file: PlanFile = toml::from_str(text)
         .map_err(|e| plan_error(path, text, e.span(), "", e.message().trim().to_string()))?;
-    let dir = path.parent().unwrap_or(Path::new(""));
 
     let name = file.name.get_ref().clone();
     if name.is_empty()
@@ -234,15 +233,63 @@ pub fn parse(path: &Path, text: &str) -> Result<Plan, SpecError> {
     let evaluation = Evaluation::parse(file.evaluation.get_ref())
         .map_err(|m| err(file.evaluation.span(), "evaluation", m))?;
 
-    if file.vehicles.get_ref().is_empty() {
-        return Err(err(
-            file.vehicles.span(),
-            "vehicles",
-            "lists no vehicle".into(),
+    let vehicles = plan_vehicles(path, text, &file.vehicles)?;
+    let cycles = plan_cycles(path, text, &file.cycles)?;
+
+    let mut axes: Vec<Axis> = Vec::new();
+    for (i, a) in file.axes.iter().enumerate() {
+        let axis = axis(path, text, i, a, evaluation, &vehicles)?;
+        if axes.iter().any(|o| o.field == axis.field) {
+            return Err(err(
+                a.get_ref().field.span(),
+                &format!("axes[{i}].field"),
+                format!("`{}` has two axes", axis.field),
+            ));
+        }
+        axes.push(axis);
+    }
+
+    let objectives = objectives(path, text, evaluation, &axes, &file.objectives)?;
+
+    let plan = Plan {
+        path: path.to_path_buf(),
+        text: text.to_string(),
+        name,
+        evaluation,
+        vehicles,
+        cycles,
+        axes,
+        objectives,
+    };
+    let count = plan.point_count();
+    if count.is_none_or(|n| n > MAX_POINTS) {
+        return Err(plan_error(
+            path,
+            text,
+            None,
+            "axes",
+            format!("the plan has more than {MAX_POINTS} points"),
         ));
     }
+    plan.check_axis_values()?;
+    Ok(plan)
+}
+
+/// The plan's vehicles: each spec read, checked as it is, and parsed into its table.
+fn plan_vehicles(
+    path: &Path,
+    text: &str,
+    list: &Spanned<Vec<Spanned<String>>>,
+) -> Result<Vec<PlanVehicle>, SpecError> {
+    let err = |span: Range<usize>, field: &str, message: String| {
+        plan_error(path, text, Some(span), field, message)
+    };
+    let dir = path.parent().unwrap_or(Path::new(""));
+    if list.get_ref().is_empty() {
+        return Err(err(list.span(), "vehicles", "lists no vehicle".into()));
+    }
     let mut vehicles = Vec::new();
-    for v in file.vehicles.get_ref() {
+    for v in list.get_ref() {
         let label = v.get_ref().clone();
         let resolved = dir.join(&label);
         let bytes = std::fs::read(&resolved).map_err(|e| {
@@ -277,11 +324,24 @@ pub fn parse(path: &Path, text: &str) -> Result<Plan, SpecError> {
         });
     }
 
-    if file.cycles.get_ref().is_empty() {
-        return Err(err(file.cycles.span(), "cycles", "lists no cycle".into()));
+    Ok(vehicles)
+}
+
+/// The plan's cycles: a file beside the plan, else a built-in name.
+fn plan_cycles(
+    path: &Path,
+    text: &str,
+    list: &Spanned<Vec<Spanned<String>>>,
+) -> Result<Vec<PlanCycle>, SpecError> {
+    let err = |span: Range<usize>, field: &str, message: String| {
+        plan_error(path, text, Some(span), field, message)
+    };
+    let dir = path.parent().unwrap_or(Path::new(""));
+    if list.get_ref().is_empty() {
+        return Err(err(list.span(), "cycles", "lists no cycle".into()));
     }
     let mut cycles = Vec::new();
-    for c in file.cycles.get_ref() {
+    for c in list.get_ref() {
         let label = c.get_ref().clone();
         let resolved = dir.join(&label);
         let (cycle, identity) = if resolved.is_file() {
@@ -312,23 +372,23 @@ pub fn parse(path: &Path, text: &str) -> Result<Plan, SpecError> {
             identity,
         });
     }
+    Ok(cycles)
+}
 
-    let mut axes: Vec<Axis> = Vec::new();
-    for (i, a) in file.axes.iter().enumerate() {
-        let axis = axis(path, text, i, a, evaluation, &vehicles)?;
-        if axes.iter().any(|o| o.field == axis.field) {
-            return Err(err(
-                a.get_ref().field.span(),
-                &format!("axes[{i}].field"),
-                format!("`{}` has two axes", axis.field),
-            ));
-        }
-        axes.push(axis);
-    }
-
+/// The objectives: columns of the evaluation or axis fields, each with a goal; two or more.
+fn objectives(
+    path: &Path,
+    text: &str,
+    evaluation: Evaluation,
+    axes: &[Axis],
+    list: &Spanned<Vec<Spanned<ObjectiveSpec>>>,
+) -> Result<Vec<Objective>, SpecError> {
+    let err = |span: Range<usize>, field: &str, message: String| {
+        plan_error(path, text, Some(span), field, message)
+    };
     let mut objectives: Vec<Objective> = Vec::new();
     let columns = evaluation.result_columns();
-    for (i, o) in file.objectives.get_ref().iter().enumerate() {
+    for (i, o) in list.get_ref().iter().enumerate() {
         let spec = o.get_ref();
         let column = spec.column.get_ref().clone();
         if !columns.contains(&column.as_str()) && !axes.iter().any(|a| a.field == column) {
@@ -363,7 +423,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Plan, SpecError> {
     }
     if objectives.len() < 2 {
         return Err(err(
-            file.objectives.span(),
+            list.span(),
             "objectives",
             format!(
                 "names {} objective(s): a Pareto front needs at least two",
@@ -371,29 +431,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Plan, SpecError> {
             ),
         ));
     }
-
-    let plan = Plan {
-        path: path.to_path_buf(),
-        text: text.to_string(),
-        name,
-        evaluation,
-        vehicles,
-        cycles,
-        axes,
-        objectives,
-    };
-    let count = plan.point_count();
-    if count.is_none_or(|n| n > MAX_POINTS) {
-        return Err(plan_error(
-            path,
-            text,
-            None,
-            "axes",
-            format!("the plan has more than {MAX_POINTS} points"),
-        ));
-    }
-    plan.check_axis_values()?;
-    Ok(plan)
+    Ok(objectives)
 }
 
 /// One `[[axes]]` entry, checked against every vehicle.
