@@ -34,6 +34,7 @@ fn main() -> ExitCode {
         cli::Command::Simulate(a) => a.common.json,
         cli::Command::Power(a) => a.common.json,
         cli::Command::Capacity(a) => a.common.json,
+        cli::Command::Cycles(a) => a.json,
         cli::Command::Validate(_) => false,
         cli::Command::Sweep(a) => a.json,
         cli::Command::Merge(a) => a.json,
@@ -43,6 +44,7 @@ fn main() -> ExitCode {
         cli::Command::Validate(a) => commands::validate::run(a),
         cli::Command::Power(a) => commands::power::run(a),
         cli::Command::Capacity(a) => commands::capacity::run(a),
+        cli::Command::Cycles(a) => commands::cycles::run(a),
         cli::Command::Sweep(a) => commands::sweep::run(a),
         cli::Command::Merge(a) => commands::merge::run(a),
     };

@@ -7,14 +7,16 @@ use crate::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
 use crate::sizing::capacity::{MAX_CAPACITY_KWH, MIN_CAPACITY_KWH, evaluate_capacity};
 use crate::sizing::power::{braking_energy_j, braking_points};
 use crate::vehicle::Vehicle;
-use crate::wltp::charge_sustaining::tune_s;
+use crate::wltp::charge_sustaining::{balance_fraction, tune_s};
+use crate::wltp::utility_factor::UtilityFactor;
 
 /// The evaluation of a plan. A new one (a DP energy manager) is a new variant here with its
 /// columns and its run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Evaluation {
     /// The WLTP CD+CS test with utility-factor weighting (eq. 1-3) at the spec's battery, as
-    /// `hevsize capacity` runs it for each capacity of its sweep (Table 4).
+    /// `hevsize capacity` runs it for each capacity of its sweep (Table 4), under the plan's
+    /// utility-factor curves.
     Capacity,
     /// A charge-sustaining run with a constant `s` tuned for balance, against the ICE-only run
     /// of the same vehicle: the fuel saving of `hevsize power`'s validation.
@@ -152,8 +154,21 @@ impl Evaluation {
         }
     }
 
-    /// Runs the evaluation on the point's vehicle; no trace is kept.
-    pub fn run(self, vehicle: &Vehicle, cycle: &Cycle, parameters: Parameters) -> Outcome {
+    /// Whether the evaluation weighs its results by a utility-factor curve (eq. 1-3), which a
+    /// plan may then vary (`utility_factors`).
+    pub fn weighs_utility_factor(self) -> bool {
+        self == Evaluation::Capacity
+    }
+
+    /// Runs the evaluation on the point's vehicle, weighing by `uf` where it does; no trace is
+    /// kept.
+    pub fn run(
+        self,
+        vehicle: &Vehicle,
+        cycle: &Cycle,
+        uf: &UtilityFactor,
+        parameters: Parameters,
+    ) -> Outcome {
         let battery = &vehicle.drive.battery;
         let spec_battery = || [battery.nominal_energy_wh() / 1e3, battery.mass_kg()];
         let result = match self {
@@ -163,6 +178,7 @@ impl Evaluation {
                 parameters
                     .capacity_kwh
                     .unwrap_or(battery.nominal_energy_wh() / 1e3),
+                uf,
             ),
             Evaluation::Power => {
                 power(vehicle, cycle).map(|r| [spec_battery().to_vec(), r].concat())
@@ -183,10 +199,16 @@ impl Evaluation {
     }
 }
 
-/// The CD+CS test with a battery of `capacity_kwh` (the spec's rebuilt at its voltage).
-fn capacity(vehicle: &Vehicle, cycle: &Cycle, capacity_kwh: f64) -> Result<Vec<f64>, String> {
+/// The CD+CS test with a battery of `capacity_kwh` (the spec's rebuilt at its voltage), weighed
+/// under `uf`.
+fn capacity(
+    vehicle: &Vehicle,
+    cycle: &Cycle,
+    capacity_kwh: f64,
+    uf: &UtilityFactor,
+) -> Result<Vec<f64>, String> {
     let (row, _) =
-        evaluate_capacity(vehicle, cycle, capacity_kwh, false).map_err(|e| e.to_string())?;
+        evaluate_capacity(vehicle, cycle, capacity_kwh, uf, false).map_err(|e| e.to_string())?;
     Ok(vec![
         row.capacity_kwh,
         row.battery_mass_kg,
@@ -256,7 +278,7 @@ fn power(vehicle: &Vehicle, cycle: &Cycle) -> Result<Vec<f64>, String> {
         |s| ecms_run(vehicle, &demand, cycle.phases.len(), SPolicy::Constant(s)),
         ecms.s_search_min,
         ecms.s_search_max,
-        cycle.phases.len(),
+        balance_fraction(cycle),
     )
     .map_err(|e| e.to_string())?;
     let run = &tuned.run;

@@ -25,12 +25,18 @@ use shard::{ObjectiveInfo, PlanInfo};
 /// wait in memory. The rows go out in id order, whatever the thread count.
 pub const CHUNK_POINTS: usize = 64;
 
-/// The columns of `points.csv`: the point's id, vehicle and cycle, the axes' fields, its status,
+/// The columns of `points.csv`: the point's id, vehicle and cycle (and utility-factor curve, for
+/// an evaluation that weighs by one), the axes' fields, its status,
 /// the evaluation's results, and for an infeasible point the reason.
 pub fn columns(plan: &Plan) -> Vec<String> {
+    let uf = plan
+        .evaluation
+        .weighs_utility_factor()
+        .then(|| "utility_factor".to_string());
     ["id", "vehicle", "cycle"]
         .into_iter()
         .map(str::to_string)
+        .chain(uf)
         .chain(plan.axes.iter().map(|a| a.field.clone()))
         .chain(std::iter::once("status".to_string()))
         .chain(
@@ -84,8 +90,12 @@ fn evaluate_vehicle(plan: &Plan, point: &Point, vehicle: &crate::vehicle::Vehicl
             parameters.set(&axis.field, value);
         }
     }
-    plan.evaluation
-        .run(vehicle, &plan.cycles[point.cycle].cycle, parameters)
+    plan.evaluation.run(
+        vehicle,
+        &plan.cycles[point.cycle].cycle,
+        &plan.utility_factors[point.utility_factor].curve,
+        parameters,
+    )
 }
 
 /// A point's row of `points.csv`.
@@ -96,6 +106,9 @@ fn row(plan: &Plan, point: &Point, outcome: Outcome) -> Vec<String> {
         plan.vehicles[point.vehicle].label.clone(),
         plan.cycles[point.cycle].label.clone(),
     ];
+    if plan.evaluation.weighs_utility_factor() {
+        row.push(plan.utility_factors[point.utility_factor].label.clone());
+    }
     row.extend(point.values.iter().map(|v| v.to_string()));
     match outcome {
         Outcome::Done(values) => {

@@ -7,6 +7,7 @@
 //! evaluation = "capacity"                   # capacity | power | simulate
 //! vehicles = ["../vehicles/p2_phev.toml"]
 //! cycles = ["wltc_class3b"]                 # built-in names or CSV paths
+//! utility_factors = ["eu-2017", "eu-6e-bis"] # capacity only: curve names or files [eu-2017]
 //!
 //! [[axes]]
 //! field = "motor.peak_torque_nm"            # any numeric spec field by its dotted path,
@@ -32,6 +33,7 @@ use super::setting::{SettingError, numeric_field, set_number};
 use crate::cycle::Cycle;
 use crate::report::fingerprint;
 use crate::spec::SpecError;
+use crate::wltp::utility_factor::UtilityFactor;
 
 /// The most values one axis may have, and the most points of a plan.
 pub const MAX_AXIS_VALUES: usize = 100_000;
@@ -44,6 +46,7 @@ struct PlanFile {
     evaluation: Spanned<String>,
     vehicles: Spanned<Vec<Spanned<String>>>,
     cycles: Spanned<Vec<Spanned<String>>>,
+    utility_factors: Option<Spanned<Vec<Spanned<String>>>>,
     #[serde(default)]
     axes: Vec<Spanned<AxisSpec>>,
     objectives: Spanned<Vec<Spanned<ObjectiveSpec>>>,
@@ -92,6 +95,16 @@ pub struct PlanCycle {
     pub label: String,
     pub cycle: Cycle,
     /// `builtin:<name>` or the FNV-1a of the CSV file's bytes.
+    pub identity: String,
+}
+
+/// A utility-factor curve of the plan.
+#[derive(Debug, Clone)]
+pub struct PlanUtilityFactor {
+    /// As written in the plan (the `utility_factor` column).
+    pub label: String,
+    pub curve: UtilityFactor,
+    /// `builtin:<name>` or the FNV-1a of the curve file's bytes.
     pub identity: String,
 }
 
@@ -173,6 +186,9 @@ pub struct Plan {
     pub evaluation: Evaluation,
     pub vehicles: Vec<PlanVehicle>,
     pub cycles: Vec<PlanCycle>,
+    /// The curves a capacity plan weighs by (default: eu-2017); one unused eu-2017 for the
+    /// evaluations that weigh by none.
+    pub utility_factors: Vec<PlanUtilityFactor>,
     pub axes: Vec<Axis>,
     pub objectives: Vec<Objective>,
 }
@@ -235,6 +251,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Plan, SpecError> {
 
     let vehicles = plan_vehicles(path, text, &file.vehicles)?;
     let cycles = plan_cycles(path, text, &file.cycles)?;
+    let utility_factors = plan_utility_factors(path, text, evaluation, &file.utility_factors)?;
 
     let mut axes: Vec<Axis> = Vec::new();
     for (i, a) in file.axes.iter().enumerate() {
@@ -258,6 +275,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Plan, SpecError> {
         evaluation,
         vehicles,
         cycles,
+        utility_factors,
         axes,
         objectives,
     };
@@ -373,6 +391,67 @@ fn plan_cycles(
         });
     }
     Ok(cycles)
+}
+
+/// The plan's utility-factor curves (capacity plans only): a file beside the plan, else a
+/// built-in name.
+fn plan_utility_factors(
+    path: &Path,
+    text: &str,
+    evaluation: Evaluation,
+    list: &Option<Spanned<Vec<Spanned<String>>>>,
+) -> Result<Vec<PlanUtilityFactor>, SpecError> {
+    let err = |span: Range<usize>, message: String| {
+        plan_error(path, text, Some(span), "utility_factors", message)
+    };
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let Some(list) = list else {
+        return Ok(vec![PlanUtilityFactor {
+            label: "eu-2017".into(),
+            curve: UtilityFactor::eu_2017(),
+            identity: "builtin:eu-2017".into(),
+        }]);
+    };
+    if !evaluation.weighs_utility_factor() {
+        return Err(err(
+            list.span(),
+            format!(
+                "the `{}` evaluation weighs by no utility factor: only `capacity` does",
+                evaluation.name()
+            ),
+        ));
+    }
+    if list.get_ref().is_empty() {
+        return Err(err(list.span(), "lists no curve".into()));
+    }
+    let mut curves: Vec<PlanUtilityFactor> = Vec::new();
+    for u in list.get_ref() {
+        let label = u.get_ref().clone();
+        let resolved = dir.join(&label);
+        let (curve, identity) = if resolved.is_file() {
+            let bytes = std::fs::read(&resolved).unwrap_or_default();
+            let curve = UtilityFactor::resolve(&resolved.to_string_lossy())
+                .map_err(|e| err(u.span(), e.to_string()))?;
+            (curve, fingerprint(&bytes))
+        } else {
+            let curve = UtilityFactor::resolve(&label).map_err(|e| {
+                err(
+                    u.span(),
+                    format!("{e} (curve files are relative to the plan's directory)"),
+                )
+            })?;
+            (curve, format!("builtin:{label}"))
+        };
+        if curves.iter().any(|o| o.label == label) {
+            return Err(err(u.span(), format!("`{label}` is listed twice")));
+        }
+        curves.push(PlanUtilityFactor {
+            label,
+            curve,
+            identity,
+        });
+    }
+    Ok(curves)
 }
 
 /// The objectives: columns of the evaluation or axis fields, each with a goal; two or more.
@@ -548,11 +627,10 @@ fn range_values(r: &RangeSpec) -> Result<Vec<f64>, String> {
 impl Plan {
     /// vehicles x cycles x the axes' lengths, `None` past `usize`.
     pub fn point_count(&self) -> Option<usize> {
-        self.axes
-            .iter()
-            .try_fold(self.vehicles.len() * self.cycles.len(), |n, a| {
-                n.checked_mul(a.len())
-            })
+        self.axes.iter().try_fold(
+            self.vehicles.len() * self.cycles.len() * self.utility_factors.len(),
+            |n, a| n.checked_mul(a.len()),
+        )
     }
 
     /// The spec table of vehicle `v` with the axes set to `values`, or the setting's error.

@@ -13,14 +13,17 @@ pub struct Point {
     pub id: String,
     pub vehicle: usize,
     pub cycle: usize,
+    /// Index into the plan's utility-factor curves.
+    pub utility_factor: usize,
     /// The value of each axis's field, in the plan's axis order.
     pub values: Vec<f64>,
 }
 
 /// The canonical inputs of a point, which its id hashes: the evaluation, the vehicle spec's and
-/// the cycle's identities (their bytes' hashes, or a built-in cycle's name) and the fields set,
+/// the cycle's identities (their bytes' hashes, or a built-in cycle's name), the utility-factor
+/// curve's (for an evaluation that weighs by one) and the fields set,
 /// sorted by path, with their values written exactly (shortest round-trip form).
-fn canonical(plan: &Plan, vehicle: usize, cycle: usize, values: &[f64]) -> String {
+fn canonical(plan: &Plan, vehicle: usize, cycle: usize, uf: usize, values: &[f64]) -> String {
     let mut fields: Vec<(&str, f64)> = plan
         .axes
         .iter()
@@ -34,13 +37,19 @@ fn canonical(plan: &Plan, vehicle: usize, cycle: usize, values: &[f64]) -> Strin
         plan.vehicles[vehicle].fingerprint,
         plan.cycles[cycle].identity
     );
+    if plan.evaluation.weighs_utility_factor() {
+        s.push_str(&format!(
+            "utility_factor={}\n",
+            plan.utility_factors[uf].identity
+        ));
+    }
     for (f, v) in fields {
         s.push_str(&format!("{f}={v:?}\n"));
     }
     s
 }
 
-/// Every point of the plan, sorted by id. Two points with the same inputs (the same spec file
+/// Every point of the plan (vehicles x cycles x utility-factor curves x axes), sorted by id. Two points with the same inputs (the same spec file
 /// listed under two names) are an error.
 pub fn expand(plan: &Plan) -> Result<Vec<Point>, SpecError> {
     let n = plan.point_count().unwrap_or(0);
@@ -50,7 +59,9 @@ pub fn expand(plan: &Plan) -> Result<Vec<Point>, SpecError> {
         let bases: Vec<Option<f64>> = (0..plan.axes.len())
             .map(|k| plan.base_value(vehicle, k))
             .collect();
-        for cycle in 0..plan.cycles.len() {
+        for (cycle, utility_factor) in (0..plan.cycles.len())
+            .flat_map(|c| (0..plan.utility_factors.len()).map(move |u| (c, u)))
+        {
             let mut index = vec![0usize; lens.len()];
             loop {
                 let values: Vec<f64> = plan
@@ -61,9 +72,12 @@ pub fn expand(plan: &Plan) -> Result<Vec<Point>, SpecError> {
                     .map(|((a, &i), &b)| a.value(i, b))
                     .collect();
                 points.push(Point {
-                    id: fingerprint(canonical(plan, vehicle, cycle, &values).as_bytes()),
+                    id: fingerprint(
+                        canonical(plan, vehicle, cycle, utility_factor, &values).as_bytes(),
+                    ),
                     vehicle,
                     cycle,
+                    utility_factor,
                     values,
                 });
                 // The next index, the last axis fastest.

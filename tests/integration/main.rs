@@ -2,6 +2,7 @@
 
 mod bad_input;
 mod capacity;
+mod cycles;
 mod flags;
 mod fuel_map_csv;
 mod golden;
@@ -17,6 +18,7 @@ mod soc_window;
 mod spec_mutations;
 mod sweep;
 mod sweep_scale;
+mod utility_factor;
 mod validation_doc;
 
 /// Asserts that two report directories hold the same `files` files, byte for byte, besides the
@@ -45,9 +47,19 @@ pub fn assert_same_reports(a: &std::path::Path, b: &std::path::Path, files: usiz
     }
 }
 
+/// The repository root, read when the tests run: cargo sets `CARGO_MANIFEST_DIR` for them, so
+/// that a checkout moved after its build, its `target/` reused, still finds its files. The
+/// path the tests were built in serves only when the variable is absent.
+pub fn repo_root() -> std::path::PathBuf {
+    std::env::var_os("CARGO_MANIFEST_DIR").map_or_else(
+        || env!("CARGO_MANIFEST_DIR").into(),
+        std::path::PathBuf::from,
+    )
+}
+
 /// A shipped vehicle file by stem.
 pub fn shipped_vehicle(stem: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("vehicles/{stem}.toml"))
+    repo_root().join(format!("vehicles/{stem}.toml"))
 }
 
 /// Runs `hevsize <command> --vehicle vehicles/<stem>.toml --out <out> <extra>` with a thread

@@ -499,16 +499,19 @@ fn the_shipped_plans_parse() {
     let mhev = hevsize::sweep::plan::load(&root().join("plans/mhev_em_pack.toml")).unwrap();
     assert_eq!(hevsize::sweep::points::expand(&mhev).unwrap().len(), 5 * 4);
     assert_eq!(mhev.evaluation.name(), "power");
+    let uf = hevsize::sweep::plan::load(&root().join("plans/phev_utility_factors.toml")).unwrap();
+    assert_eq!(hevsize::sweep::points::expand(&uf).unwrap().len(), 12 * 3);
 }
 
 #[test]
-fn a_capacity_point_is_the_cd_cs_test_of_the_library() {
+fn a_capacity_point_is_the_cd_cs_test_of_the_library_under_each_curve() {
+    use hevsize::wltp::utility_factor::UtilityFactor;
     let dir = tempfile::tempdir().unwrap();
     let plan = dir.path().join("one.toml");
     fs::write(
         &plan,
         format!(
-            "name = \"one\"\nevaluation = \"capacity\"\nvehicles = [{:?}]\ncycles = [\"wltc_class3b\"]\n\n[[axes]]\nfield = \"capacity_kwh\"\nvalues = [20.0]\n\n[[objectives]]\ncolumn = \"co2_weighted_g_km\"\ngoal = \"min\"\n\n[[objectives]]\ncolumn = \"r_cda_km\"\ngoal = \"max\"\n",
+            "name = \"one\"\nevaluation = \"capacity\"\nvehicles = [{:?}]\ncycles = [\"wltc_class3b\"]\nutility_factors = [\"eu-2017\", \"eu-6e-bis\"]\n\n[[axes]]\nfield = \"capacity_kwh\"\nvalues = [20.0]\n\n[[objectives]]\ncolumn = \"co2_weighted_g_km\"\ngoal = \"min\"\n\n[[objectives]]\ncolumn = \"r_cda_km\"\ngoal = \"max\"\n",
             root().join("vehicles/p2_phev.toml").display().to_string()
         ),
     )
@@ -517,25 +520,46 @@ fn a_capacity_point_is_the_cd_cs_test_of_the_library() {
     sweep(&plan, &out, &[], "2");
     let csv = fs::read_to_string(out.join("points.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    let row: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
-    let col = |name: &str| -> f64 {
+    assert_eq!(
+        header[..5],
+        ["id", "vehicle", "cycle", "utility_factor", "capacity_kwh"]
+    );
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 2);
+    let col = |row: &[&str], name: &str| -> f64 {
         row[header.iter().position(|h| *h == name).unwrap()]
             .parse()
             .unwrap()
     };
     let v = hevsize::spec::load(&root().join("vehicles/p2_phev.toml")).unwrap();
-    let (expect, _) = hevsize::sizing::capacity::evaluate_capacity(
-        &v,
-        &hevsize::cycle::Cycle::wltc_class3b(),
-        20.0,
-        false,
-    )
-    .unwrap();
-    assert_eq!(col("co2_weighted_g_km"), expect.co2_weighted_g_km);
-    assert_eq!(col("r_cda_km"), expect.r_cda_km);
-    assert_eq!(col("battery_mass_kg"), expect.battery_mass_kg);
-    // 20 kWh at 113 Wh/kg (paper Table 5)
-    assert!((col("battery_mass_kg") - 20_000.0 / 113.0).abs() < 1e-9);
+    let cycle = hevsize::cycle::Cycle::load("wltc_class3b").unwrap();
+    let mut co2 = std::collections::BTreeMap::new();
+    for row in &rows {
+        let uf = UtilityFactor::resolve(row[3]).unwrap();
+        let (expect, _) =
+            hevsize::sizing::capacity::evaluate_capacity(&v, &cycle, 20.0, &uf, false).unwrap();
+        assert_eq!(
+            col(row, "co2_weighted_g_km"),
+            expect.co2_weighted_g_km,
+            "{}",
+            row[3]
+        );
+        assert_eq!(col(row, "r_cda_km"), expect.r_cda_km);
+        assert_eq!(
+            col(row, "utility_factor_r_cda"),
+            expect.utility_factor_r_cda
+        );
+        // 20 kWh at 113 Wh/kg (paper Table 5)
+        assert!((col(row, "battery_mass_kg") - 20_000.0 / 113.0).abs() < 1e-9);
+        co2.insert(row[3], col(row, "co2_weighted_g_km"));
+    }
+    // the same range weighs less under the longer normalisation distance: more CO2
+    assert!(co2["eu-6e-bis"] > co2["eu-2017"], "{co2:?}");
+    assert_ne!(rows[0][0], rows[1][0], "the curve is part of the id");
 }
 
 /// Runs a sweep of a plan text that must fail with exit 2; returns stderr, its whitespace
@@ -621,6 +645,13 @@ fn bad_plans_name_the_file_line_and_axis() {
         "{head}\n[[axes]]\nfield = \"body.mass_kg\"\nrange = {{ from = 2000.0, to = 3999.0, step = 0.5 }}\n\n[[axes]]\nfield = \"auxiliary.power_w\"\nrange = {{ from = 100.0, to = 3099.0, step = 1.0 }}\n{OBJECTIVES}"
     ));
     assert!(e.contains("more than 10000000 points"), "{e}");
+    let e = bad_plan(&format!(
+        "{head}utility_factors = [\"eu-2017\"]\n{OBJECTIVES}"
+    ));
+    assert!(
+        e.contains("bad.toml:5:") && e.contains("only `capacity` does"),
+        "{e}"
+    );
     let e = bad_plan(&format!(
         "{}{OBJECTIVES}",
         head.replace("[VEHICLE]", "[\"nowhere.toml\"]")
