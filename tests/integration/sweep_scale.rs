@@ -10,7 +10,7 @@ use std::time::Instant;
 /// A plan of `torques` x 100 points: plain ECMS runs of the mild hybrid on the WLTC class 3b.
 fn plan(dir: &Path, torques: usize) -> std::path::PathBuf {
     let path = dir.join(format!("scale{torques}.toml"));
-    let vehicle = Path::new(env!("CARGO_MANIFEST_DIR")).join("vehicles/p2_mhev.toml");
+    let vehicle = crate::shipped_vehicle("p2_mhev");
     fs::write(
         &path,
         format!(
