@@ -116,36 +116,12 @@ pub fn plan_digest(plan: &Plan, points: &[Point]) -> String {
 }
 
 /// The point's vehicle: the spec with the axes' fields set, checked by the spec's own rules,
-/// its fuel map resolved beside the original spec. An error names the plan, the point and the
-/// spec's field and complaint.
+/// its fuel map resolved beside the original spec. An error is the spec's (its field and
+/// message; its span is in the edited text, not the file).
 pub fn vehicle(plan: &Plan, point: &Point) -> Result<Vehicle, SpecError> {
-    let spec = &plan.vehicles[point.vehicle];
-    let assignments = || {
-        plan.axes
-            .iter()
-            .zip(&point.values)
-            .map(|(a, v)| format!("{} = {v}", a.field))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
     let table = plan
         .spec_table(point.vehicle, &point.values)
         .map_err(|(k, e)| plan.axis_error(k, e.to_string()))?;
     let text = toml::to_string(&table).expect("a spec table serialises");
-    crate::spec::parse(&spec.path, &text).map_err(|e| {
-        super::plan::plan_error(
-            &plan.path,
-            &plan.text,
-            None,
-            &e.field,
-            format!(
-                "point {} ({} on {}): `{}`: {}",
-                point.id,
-                assignments(),
-                spec.label,
-                e.field,
-                e.message
-            ),
-        )
-    })
+    crate::spec::parse(&plan.vehicles[point.vehicle].path, &text)
 }

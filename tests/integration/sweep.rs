@@ -504,6 +504,52 @@ fn the_shipped_plans_parse() {
 }
 
 #[test]
+fn the_shipped_plans_run_from_the_repository_root() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |name: &str| -> Vec<Vec<String>> {
+        let out = dir.path().join(name);
+        hevsize()
+            .current_dir(root())
+            .args([
+                "sweep",
+                "--quiet",
+                "--plan",
+                &format!("plans/{name}.toml"),
+                "--out",
+            ])
+            .arg(&out)
+            .assert()
+            .success();
+        let mut reader = csv::Reader::from_path(out.join("points.csv")).unwrap();
+        reader
+            .records()
+            .map(|r| r.unwrap().iter().map(str::to_string).collect())
+            .collect()
+    };
+    let table4 = run("table4");
+    assert_eq!(table4.len(), 24);
+    assert!(
+        table4
+            .iter()
+            .all(|r| r[1] == "../vehicles/p2_phev.toml" && r[6] == "ok")
+    );
+    // the mild hybrid's largest EM (1.5 x 147 N m) on its smallest pack (13s8p): the spec's
+    // check that the pack can power the EM refuses it, an infeasible point with the reason
+    let mhev = run("mhev_em_pack");
+    assert_eq!(mhev.len(), 20);
+    let infeasible: Vec<&Vec<String>> = mhev.iter().filter(|r| r[5] == "infeasible").collect();
+    assert_eq!(infeasible.len(), 1, "{infeasible:?}");
+    let r = infeasible[0];
+    assert_eq!((r[3].as_str(), r[4].as_str()), ("220.5", "8"));
+    assert!(r[6..r.len() - 1].iter().all(String::is_empty));
+    assert!(
+        r[r.len() - 1].contains("the spec refuses this combination")
+            && r[r.len() - 1].contains("cannot power its EM"),
+        "{r:?}"
+    );
+}
+
+#[test]
 fn a_capacity_point_is_the_cd_cs_test_of_the_library_under_each_curve() {
     use hevsize::wltp::utility_factor::UtilityFactor;
     let dir = tempfile::tempdir().unwrap();
