@@ -6,7 +6,8 @@
 #   kubectl apply -f deploy/kubernetes/merge-job.yaml
 # The image holds the hevsize binary on PATH and the repository (plans/, vehicles/) in /work;
 # the claim `hevsize-data` is a ReadWriteMany volume every pod mounts. Keep `completions`,
-# `parallelism` and `--shards` equal.
+# `parallelism` and `--shards` equal. `backoffLimitPerIndex` needs Kubernetes 1.29 or later (on
+# an older cluster, use `backoffLimit`).
 apiVersion: batch/v1
 kind: Job
 metadata:
