@@ -17,6 +17,9 @@ pub struct Cli {
     pub command: Command,
 }
 
+/// The cycle of every command unless `--cycle` names another.
+pub const DEFAULT_CYCLE: &str = "wltc_class3b";
+
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Drive a vehicle over a cycle and report the trace and its totals.
@@ -46,10 +49,12 @@ pub struct CommonArgs {
     /// and `speed_kmh` or `speed_m_s` columns (and optionally `phase`); samples at most 60 s
     /// apart, speeds at most 400 km/h. The WLTP procedures run on any cycle; the summary notes
     /// one that is not a WLTC.
-    #[arg(long, value_name = "NAME|PATH", default_value = "wltc_class3b")]
+    #[arg(long, value_name = "NAME|PATH", default_value = DEFAULT_CYCLE)]
     pub cycle: String,
     /// Out dir for the report: a new or empty directory, or an earlier hevsize report, which is
-    /// replaced whole [default: hevsize-out/<vehicle stem>/<command>/].
+    /// replaced whole [default: hevsize-out/<vehicle stem>/<command>/, `simulate-ecms` or
+    /// `simulate-ice-only` for simulate, with `-<cycle>` added for a cycle other than the
+    /// default].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Print the summary as JSON on stdout instead of the text summary; on an error, a JSON
@@ -104,6 +109,9 @@ pub struct ValidateArgs {
     /// Also check a drive cycle (a built-in name or a CSV file) and print its figures.
     #[arg(long, value_name = "NAME|PATH")]
     pub cycle: Option<String>,
+    /// Print what was understood as JSON on stdout instead of the text.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Debug, Args)]

@@ -35,7 +35,7 @@ fn main() -> ExitCode {
         cli::Command::Power(a) => a.common.json,
         cli::Command::Capacity(a) => a.common.json,
         cli::Command::Cycles(a) => a.json,
-        cli::Command::Validate(_) => false,
+        cli::Command::Validate(a) => a.json,
     };
     let result = match &cli.command {
         cli::Command::Simulate(a) => commands::simulate::run(a),

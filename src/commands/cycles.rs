@@ -7,52 +7,63 @@ use hevsize::cycle::{Cycle, Standard};
 use super::{Failure, to_json};
 use crate::cli::CyclesArgs;
 
+/// A cycle's figures, as `cycles` lists them and `validate --cycle` prints them.
 #[derive(Debug, Serialize)]
-struct Listed {
-    name: &'static str,
-    description: &'static str,
-    duration_s: f64,
-    distance_km: f64,
-    max_speed_kmh: f64,
+pub struct CycleInfo {
+    pub name: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub description: Option<&'static str>,
+    pub duration_s: f64,
+    pub distance_km: f64,
+    pub max_speed_kmh: f64,
     /// Distance over duration, stops included.
-    mean_speed_kmh: f64,
-    phases: Vec<PhaseListed>,
+    pub mean_speed_kmh: f64,
+    pub phases: Vec<PhaseInfo>,
 }
 
 #[derive(Debug, Serialize)]
-struct PhaseListed {
-    name: String,
-    start_s: f64,
-    end_s: f64,
-    distance_km: f64,
+pub struct PhaseInfo {
+    pub name: String,
+    pub start_s: f64,
+    pub end_s: f64,
+    pub distance_km: f64,
 }
 
-fn listed(standard: Standard) -> Listed {
-    let c: Cycle = standard.cycle();
-    let km = c.distance_m() / 1000.0;
-    Listed {
-        name: standard.name(),
-        description: standard.description(),
-        duration_s: c.duration_s(),
-        distance_km: km,
-        max_speed_kmh: c.max_speed_m_s() * 3.6,
-        mean_speed_kmh: km / (c.duration_s() / 3600.0),
-        phases: c
-            .phases
-            .iter()
-            .enumerate()
-            .map(|(k, p)| PhaseListed {
-                name: p.name.clone(),
-                start_s: c.time_s[p.first_step],
-                end_s: c.time_s[p.end_step],
-                distance_km: c.phase_distance_m(k) / 1000.0,
-            })
-            .collect(),
+impl CycleInfo {
+    pub fn of(c: &Cycle) -> Self {
+        let km = c.distance_m() / 1000.0;
+        CycleInfo {
+            name: c.name.clone(),
+            description: None,
+            duration_s: c.duration_s(),
+            distance_km: km,
+            max_speed_kmh: c.max_speed_m_s() * 3.6,
+            mean_speed_kmh: km / (c.duration_s() / 3600.0),
+            phases: c
+                .phases
+                .iter()
+                .enumerate()
+                .map(|(k, p)| PhaseInfo {
+                    name: p.name.clone(),
+                    start_s: c.time_s[p.first_step],
+                    end_s: c.time_s[p.end_step],
+                    distance_km: c.phase_distance_m(k) / 1000.0,
+                })
+                .collect(),
+        }
+    }
+}
+
+fn listed(standard: Standard) -> CycleInfo {
+    CycleInfo {
+        name: standard.name().to_string(),
+        description: Some(standard.description()),
+        ..CycleInfo::of(&standard.cycle())
     }
 }
 
 pub fn run(args: &CyclesArgs) -> Result<(), Failure> {
-    let list: Vec<Listed> = Standard::ALL.into_iter().map(listed).collect();
+    let list: Vec<CycleInfo> = Standard::ALL.into_iter().map(listed).collect();
     if args.json {
         outln!("{}", to_json(&list));
         return Ok(());

@@ -206,15 +206,24 @@ pub fn load(common: &CommonArgs) -> Result<Loaded, Failure> {
     })
 }
 
-/// The out dir: the flag's, or `hevsize-out/<vehicle stem>/<command>/`.
-pub fn out_dir(common: &CommonArgs, command: &str) -> PathBuf {
+/// The out dir: the flag's, or `hevsize-out/<vehicle stem>/<label>[-<cycle>]/`, the cycle named
+/// (a built-in's name, a file's stem) when it is not the default WLTC class 3b, so that runs of
+/// different kinds do not replace each other's reports.
+pub fn out_dir(common: &CommonArgs, label: &str) -> PathBuf {
     common.out.clone().unwrap_or_else(|| {
-        let stem = common
-            .vehicle
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "vehicle".into());
-        Path::new("hevsize-out").join(stem).join(command)
+        let stem = |p: &Path, otherwise: &str| {
+            p.file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| otherwise.into())
+        };
+        let name = if common.cycle == crate::cli::DEFAULT_CYCLE {
+            label.to_string()
+        } else {
+            format!("{label}-{}", stem(Path::new(&common.cycle), "cycle"))
+        };
+        Path::new("hevsize-out")
+            .join(stem(&common.vehicle, "vehicle"))
+            .join(name)
     })
 }
 

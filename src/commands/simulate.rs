@@ -160,7 +160,12 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
         cycle: SpanSummary::new(&run.totals, fuel),
         phases: phase_summaries(cycle, &run, fuel),
     };
-    let dir = out_dir(&args.common, "simulate");
+    let label = if ice_only {
+        "simulate-ice-only"
+    } else {
+        "simulate-ecms"
+    };
+    let dir = out_dir(&args.common, label);
     let mut out = open_out_dir(&dir, "simulate")?;
     out.write("summary.toml", to_toml(&summary).as_bytes())?;
     out.write("trace.csv", &trace_csv(cycle, [run.records.as_slice()]))?;

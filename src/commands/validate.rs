@@ -1,86 +1,289 @@
-//! `hevsize validate`: check a spec and print what was understood.
+//! `hevsize validate`: check a spec and print what was understood, as a person reads it or, with
+//! `--json`, as data.
+
+use serde::Serialize;
 
 use hevsize::cycle::Cycle;
+use hevsize::ems::equivalence::SPolicy;
 use hevsize::powertrain::RPM_TO_RAD_S;
+use hevsize::sizing::pack::{PackDesign, design_pack};
+use hevsize::vehicle::Vehicle;
 
 use super::Failure;
+use super::cycles::CycleInfo;
 use crate::cli::ValidateArgs;
+
+/// What `validate` understood of a spec (and of a cycle, if one was given).
+#[derive(Debug, Serialize)]
+struct Understood {
+    vehicle_file: String,
+    vehicle_name: String,
+    body: BodyOut,
+    gearbox: GearboxOut,
+    engine: EngineOut,
+    em: EmOut,
+    battery: BatteryOut,
+    ecms: EcmsOut,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    cycle: Option<CycleInfo>,
+}
+
+#[derive(Debug, Serialize)]
+struct BodyOut {
+    mass_kg: f64,
+    wheel_radius_m: f64,
+    /// The road load as WLTP coast-down coefficients, exactly (to paste into `[body.road_load]`).
+    f0_n: f64,
+    f1_n_per_kmh: f64,
+    f2_n_per_kmh2: f64,
+    test_mass_kg: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct GearboxOut {
+    gear_ratios: Vec<f64>,
+    final_drive_ratio: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct EngineOut {
+    peak_torque_nm: f64,
+    peak_torque_speed_rpm: f64,
+    max_power_kw: f64,
+    idle_speed_rpm: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct EmOut {
+    peak_torque_nm: f64,
+    base_speed_rpm: f64,
+    peak_power_kw: f64,
+    max_speed_rpm: f64,
+    max_efficiency: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct BatteryOut {
+    cells_in_series: u32,
+    /// Strings in parallel as the spec gives them; a pack capacity that is not a whole number of
+    /// strings gives a fraction (the simulation scales the cells continuously).
+    cells_in_parallel: f64,
+    nominal_voltage_v: f64,
+    capacity_ah: f64,
+    energy_kwh: f64,
+    discharge_resistance_mohm: f64,
+    mass_kg: f64,
+    soc_min: f64,
+    soc_max: f64,
+    /// The smallest pack of whole strings with at least this capacity.
+    whole_pack: PackDesign,
+}
+
+#[derive(Debug, Serialize)]
+struct EcmsOut {
+    torque_grid_points: usize,
+    s_policy: PolicyOut,
+}
+
+/// The s policy as data: its kind and its numbers.
+#[derive(Debug, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+enum PolicyOut {
+    Constant {
+        s: f64,
+    },
+    SocHysteresis {
+        s_low: f64,
+        s_mid: f64,
+        s_high: f64,
+        soc_min_1: f64,
+        soc_min_2: f64,
+        soc_max_1: f64,
+        soc_max_2: f64,
+    },
+}
+
+impl PolicyOut {
+    fn of(policy: &SPolicy) -> Self {
+        match *policy {
+            SPolicy::Constant(s) => PolicyOut::Constant { s },
+            SPolicy::Hysteresis(h) => PolicyOut::SocHysteresis {
+                s_low: h.s_low,
+                s_mid: h.s_mid,
+                s_high: h.s_high,
+                soc_min_1: h.soc_min_1,
+                soc_min_2: h.soc_min_2,
+                soc_max_1: h.soc_max_1,
+                soc_max_2: h.soc_max_2,
+            },
+        }
+    }
+
+    /// One line a person reads.
+    fn describe(&self) -> String {
+        match self {
+            PolicyOut::Constant { s } => format!("constant s = {s}"),
+            PolicyOut::SocHysteresis {
+                s_low,
+                s_mid,
+                s_high,
+                soc_min_1,
+                soc_min_2,
+                soc_max_1,
+                soc_max_2,
+            } => format!(
+                "SoC hysteresis (paper Figure 8): s_low {s_low} above SoC {soc_max_1} (back from s_mid above {soc_max_2}), s_mid {s_mid}, s_high {s_high} below {soc_min_1} (back to s_mid above {soc_min_2})"
+            ),
+        }
+    }
+}
+
+fn understood(args: &ValidateArgs, v: &Vehicle, cycle: Option<&Cycle>) -> Understood {
+    let (b, m, e) = (&v.drive.battery, &v.drive.motor, &v.engine);
+    let (max_power_w, (peak_speed, peak_torque)) = e.rated_points();
+    let r = &v.body.road_load;
+    Understood {
+        vehicle_file: args.vehicle.display().to_string(),
+        vehicle_name: v.name.clone(),
+        body: BodyOut {
+            mass_kg: v.body.mass_kg,
+            wheel_radius_m: v.body.wheel_radius_m,
+            f0_n: r.f0_n,
+            f1_n_per_kmh: r.f1_n_per_kmh,
+            f2_n_per_kmh2: r.f2_n_per_kmh2,
+            test_mass_kg: r.test_mass_kg,
+        },
+        gearbox: GearboxOut {
+            gear_ratios: v.transmission.gear_ratios.clone(),
+            final_drive_ratio: v.transmission.final_drive_ratio,
+        },
+        engine: EngineOut {
+            peak_torque_nm: peak_torque,
+            peak_torque_speed_rpm: peak_speed / RPM_TO_RAD_S,
+            max_power_kw: max_power_w / 1e3,
+            idle_speed_rpm: e.idle_speed_rad_s / RPM_TO_RAD_S,
+        },
+        em: EmOut {
+            peak_torque_nm: m.peak_torque_nm,
+            base_speed_rpm: m.base_speed_rad_s / RPM_TO_RAD_S,
+            peak_power_kw: m.peak_power_w() / 1e3,
+            max_speed_rpm: m.max_speed_rad_s / RPM_TO_RAD_S,
+            max_efficiency: m.max_efficiency(),
+        },
+        battery: BatteryOut {
+            cells_in_series: b.cells_in_series,
+            cells_in_parallel: b.cells_in_parallel,
+            nominal_voltage_v: b.nominal_voltage_v(),
+            capacity_ah: b.capacity_ah(),
+            energy_kwh: b.nominal_energy_wh() / 1e3,
+            discharge_resistance_mohm: b.resistance_ohm(true) * 1e3,
+            mass_kg: b.mass_kg(),
+            soc_min: b.soc_min,
+            soc_max: b.soc_max,
+            whole_pack: design_pack(
+                &b.cell,
+                b.nominal_voltage_v(),
+                b.capacity_ah(),
+                b.specific_energy_wh_kg,
+            ),
+        },
+        ecms: EcmsOut {
+            torque_grid_points: v.drive.ecms.torque_grid_points,
+            s_policy: PolicyOut::of(&v.drive.ecms.policy),
+        },
+        cycle: cycle.map(CycleInfo::of),
+    }
+}
 
 pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
     let v = hevsize::spec::load(&args.vehicle)?;
     let cycle = args.cycle.as_deref().map(Cycle::load).transpose()?;
-    let (b, m, e) = (&v.drive.battery, &v.drive.motor, &v.engine);
-    let (max_power_w, peak_engine) = e.rated_points();
-    let max_power_kw = max_power_w / 1e3;
-    outln!("{}: valid ({})", args.vehicle.display(), v.name);
-    let r = &v.body.road_load;
+    let u = understood(args, &v, cycle.as_ref());
+    if args.json {
+        outln!("{}", super::to_json(&u));
+        return Ok(());
+    }
+    print_text(&u);
+    Ok(())
+}
+
+fn print_text(u: &Understood) {
+    let (body, g, e, m, b) = (&u.body, &u.gearbox, &u.engine, &u.em, &u.battery);
+    outln!("{}: valid ({})", u.vehicle_file, u.vehicle_name);
     outln!(
         "  body       {:.0} kg, wheel {} m, road load f0 {:.2} N, f1 {:.4} N/(km/h), f2 {:.5} N/(km/h)^2 at {:.0} kg",
-        v.body.mass_kg,
-        v.body.wheel_radius_m,
-        r.f0_n,
-        r.f1_n_per_kmh,
-        r.f2_n_per_kmh2,
-        r.test_mass_kg
+        body.mass_kg,
+        body.wheel_radius_m,
+        body.f0_n,
+        body.f1_n_per_kmh,
+        body.f2_n_per_kmh2,
+        body.test_mass_kg
     );
     // The coefficients exactly (shortest round-trip decimals), to paste into a spec.
     outln!(
         "  [body.road_load] f0_n = {}, f1_n_per_kmh = {}, f2_n_per_kmh2 = {}, test_mass_kg = {}",
-        r.f0_n,
-        r.f1_n_per_kmh,
-        r.f2_n_per_kmh2,
-        r.test_mass_kg
+        body.f0_n,
+        body.f1_n_per_kmh,
+        body.f2_n_per_kmh2,
+        body.test_mass_kg
     );
+    let ratios: Vec<String> = g.gear_ratios.iter().map(f64::to_string).collect();
     outln!(
-        "  gearbox    {} gears {:?}, final drive {}",
-        v.transmission.gears(),
-        v.transmission.gear_ratios,
-        v.transmission.final_drive_ratio
+        "  gearbox    {} gears {}, final drive {}",
+        g.gear_ratios.len(),
+        ratios.join(" / "),
+        g.final_drive_ratio
     );
     outln!(
         "  engine     {:.0} N m at {:.0} rpm, {:.1} kW, idle {:.0} rpm",
-        peak_engine.1,
-        peak_engine.0 / RPM_TO_RAD_S,
-        max_power_kw,
-        e.idle_speed_rad_s / RPM_TO_RAD_S
+        e.peak_torque_nm,
+        e.peak_torque_speed_rpm,
+        e.max_power_kw,
+        e.idle_speed_rpm
     );
     outln!(
         "  EM         {:.1} N m to {:.0} rpm ({:.1} kW), {:.0} rpm max, best efficiency {:.1} %",
         m.peak_torque_nm,
-        m.base_speed_rad_s / RPM_TO_RAD_S,
-        m.peak_power_w() / 1e3,
-        m.max_speed_rad_s / RPM_TO_RAD_S,
-        100.0 * m.max_efficiency()
+        m.base_speed_rpm,
+        m.peak_power_kw,
+        m.max_speed_rpm,
+        100.0 * m.max_efficiency
     );
+    let p = &b.whole_pack;
+    let strings = if b.cells_in_parallel.fract() == 0.0 {
+        format!("{} in parallel", b.cells_in_parallel)
+    } else {
+        format!(
+            "{:.2} strings in parallel (the capacity as given; a pack of whole strings is {}s{}p, {:.2} kWh, {:.1} kg)",
+            b.cells_in_parallel, p.cells_in_series, p.cells_in_parallel, p.energy_kwh, p.mass_kg
+        )
+    };
     outln!(
-        "  battery    {}s{:.2}p, {:.1} V, {:.1} Ah, {:.2} kWh, {:.1} mOhm, {:.1} kg, SoC {}-{}",
+        "  battery    {} cells in series, {strings}; {:.1} V, {:.1} Ah, {:.2} kWh, {:.1} mOhm, {:.1} kg, SoC window {} to {}",
         b.cells_in_series,
-        b.cells_in_parallel,
-        b.nominal_voltage_v(),
-        b.capacity_ah(),
-        b.nominal_energy_wh() / 1e3,
-        b.resistance_ohm(true) * 1e3,
-        b.mass_kg(),
+        b.nominal_voltage_v,
+        b.capacity_ah,
+        b.energy_kwh,
+        b.discharge_resistance_mohm,
+        b.mass_kg,
         b.soc_min,
         b.soc_max
     );
     outln!(
-        "  ECMS       {} torque points, policy {:?}",
-        v.drive.ecms.torque_grid_points,
-        v.drive.ecms.policy
+        "  ECMS       {} torque points, {}",
+        u.ecms.torque_grid_points,
+        u.ecms.s_policy.describe()
     );
-    if let Some(c) = cycle {
-        let km = c.distance_m() / 1000.0;
+    if let Some(c) = &u.cycle {
         let phases: Vec<&str> = c.phases.iter().map(|p| p.name.as_str()).collect();
         outln!(
             "  cycle      {}: {:.0} s, {:.4} km, max {:.1} km/h, mean {:.1} km/h, phases {}",
             c.name,
-            c.duration_s(),
-            km,
-            c.max_speed_m_s() * 3.6,
-            km / (c.duration_s() / 3600.0),
+            c.duration_s,
+            c.distance_km,
+            c.max_speed_kmh,
+            c.mean_speed_kmh,
             phases.join(", ")
         );
     }
-    Ok(())
 }

@@ -17,6 +17,7 @@ mod simulate;
 mod soc_window;
 mod spec_mutations;
 mod utility_factor;
+mod validate;
 mod validation_doc;
 
 /// Asserts that two report directories hold the same `files` files, byte for byte, besides the

@@ -467,7 +467,7 @@ fn default_out_dir_is_under_the_working_directory() {
         "{}",
         String::from_utf8_lossy(&output.stderr)
     );
-    let out = dir.path().join("hevsize-out/p2_mhev/simulate");
+    let out = dir.path().join("hevsize-out/p2_mhev/simulate-ice-only");
     let summary = fs::read_to_string(out.join("summary.toml")).expect("summary.toml written");
     let summary: toml::Table = toml::from_str(&summary).unwrap();
     assert_within(
@@ -479,9 +479,38 @@ fn default_out_dir_is_under_the_working_directory() {
     assert!(out.join("trace.csv").is_file());
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert!(
-        stdout.contains("hevsize-out/p2_mhev/simulate/summary.toml"),
+        stdout.contains("hevsize-out/p2_mhev/simulate-ice-only/summary.toml"),
         "{stdout}"
     );
+}
+
+/// Issue 13: the baseline and the hybrid, and runs on other cycles, keep their own default
+/// out dirs (one default dir for every run replaced the ICE-only baseline by the next ECMS run).
+#[test]
+fn default_out_dirs_differ_by_energy_manager_and_cycle() {
+    let dir = tempfile::tempdir().unwrap();
+    for extra in [
+        &["--ems", "ice-only"][..],
+        &["--s", "2.5"][..],
+        &["--s", "2.5", "--cycle", "nedc"][..],
+    ] {
+        hevsize()
+            .current_dir(dir.path())
+            .arg("simulate")
+            .arg("--vehicle")
+            .arg(vehicle("p2_mhev"))
+            .args(extra)
+            .assert()
+            .success();
+    }
+    for name in ["simulate-ice-only", "simulate-ecms", "simulate-ecms-nedc"] {
+        let summary = dir
+            .path()
+            .join("hevsize-out/p2_mhev")
+            .join(name)
+            .join("summary.toml");
+        assert!(summary.is_file(), "{name}: no summary");
+    }
 }
 
 #[test]
