@@ -36,6 +36,9 @@ pub enum Command {
     Capacity(CapacityArgs),
     /// List the built-in drive cycles: duration, distance, maximum and mean speed, phases.
     Cycles(CyclesArgs),
+    /// Write a complete, commented starting spec (one of the shipped vehicles, with its fuel map
+    /// beside it) to edit for your own vehicle.
+    Init(InitArgs),
 }
 
 /// Options every command that writes a report shares.
@@ -248,4 +251,24 @@ pub struct CyclesArgs {
     /// Print the list as JSON on stdout.
     #[arg(long)]
     pub json: bool,
+}
+
+/// The shipped vehicle a new spec starts from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum InitKind {
+    /// The 350 V plug-in hybrid (vehicles/p2_phev.toml), for `capacity`.
+    Phev,
+    /// The 48 V mild hybrid (vehicles/p2_mhev.toml), for `power`.
+    Mhev,
+}
+
+#[derive(Debug, Args)]
+pub struct InitArgs {
+    /// The spec file to write (its fuel map goes to `data/` beside it); an existing file is
+    /// never replaced.
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// The shipped vehicle to start from.
+    #[arg(long, value_enum, default_value = "phev")]
+    pub from: InitKind,
 }

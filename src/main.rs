@@ -36,6 +36,7 @@ fn main() -> ExitCode {
         cli::Command::Capacity(a) => a.common.json,
         cli::Command::Cycles(a) => a.json,
         cli::Command::Validate(a) => a.json,
+        cli::Command::Init(_) => false,
     };
     let result = match &cli.command {
         cli::Command::Simulate(a) => commands::simulate::run(a),
@@ -43,6 +44,7 @@ fn main() -> ExitCode {
         cli::Command::Power(a) => commands::power::run(a),
         cli::Command::Capacity(a) => commands::capacity::run(a),
         cli::Command::Cycles(a) => commands::cycles::run(a),
+        cli::Command::Init(a) => commands::init::run(a),
     };
     match result.and_then(|()| stdout::finish().map_err(Failure::Output)) {
         Ok(()) => ExitCode::SUCCESS,

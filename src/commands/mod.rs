@@ -3,6 +3,7 @@
 pub mod capacity;
 pub mod cycles;
 pub mod flags;
+pub mod init;
 pub mod power;
 pub mod simulate;
 pub mod validate;

@@ -6,6 +6,7 @@ mod cycles;
 mod flags;
 mod fuel_map_csv;
 mod golden;
+mod init;
 mod misses;
 #[cfg(target_os = "linux")]
 mod out_dir;

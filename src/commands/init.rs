@@ -1,0 +1,110 @@
+//! `hevsize init`: a complete, commented starting spec for a user's own vehicle, written from one
+//! of the shipped vehicles with its fuel map beside it, so that it validates and runs wherever
+//! it is written. Nothing that exists is replaced.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use super::Failure;
+use crate::cli::{InitArgs, InitKind};
+
+const PHEV_SPEC: &str = include_str!("../../vehicles/p2_phev.toml");
+const MHEV_SPEC: &str = include_str!("../../vehicles/p2_mhev.toml");
+
+/// The data files the shipped specs cite, by their path beside the spec.
+const DATA: [(&str, &[u8]); 3] = [
+    (
+        "data/engine_om611_fuel_gps.csv",
+        include_bytes!("../../vehicles/data/engine_om611_fuel_gps.csv"),
+    ),
+    (
+        "data/engine_om611_full_load.csv",
+        include_bytes!("../../vehicles/data/engine_om611_full_load.csv"),
+    ),
+    (
+        "data/README.md",
+        include_bytes!("../../vehicles/data/README.md"),
+    ),
+];
+
+/// What a user must revisit when changing the numbers the others derive from.
+const HEADER: &str = "\
+# Written by `hevsize init` from the shipped SOURCE: a starting point for your own vehicle.
+# Check it with `hevsize validate --vehicle FILE`. When you change a number, revisit the ones
+# derived from it:
+# - body.rotating_inertia_kg_m2 scales with the mass and the wheel radius (WLTP's 3 % allowance:
+#   0.03 * mass_kg * wheel_radius_m^2);
+# - engine.torque_scale and engine.max_power_kw scale the OM611 map in data/ to your engine;
+# - battery: cells_in_series (or pack_voltage_v) sets the voltage class, pack_capacity_kwh the
+#   strings in parallel; the C-rates and soc_min/soc_max belong to the cell;
+# - motor: the peak torque and base speed set the rated power; capacity and power size them anew;
+# - ecms.hysteresis thresholds must lie inside the battery's SoC window;
+# - every comment says where its number came from: keep them true for yours.
+";
+
+pub fn run(args: &InitArgs) -> Result<(), Failure> {
+    let (source, spec) = match args.from {
+        InitKind::Phev => ("vehicles/p2_phev.toml", PHEV_SPEC),
+        InitKind::Mhev => ("vehicles/p2_mhev.toml", MHEV_SPEC),
+    };
+    let dir = match args.out.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let header = HEADER
+        .replace("SOURCE", source)
+        .replace("FILE", &args.out.display().to_string());
+    let text = format!("{header}{spec}");
+    // Refuse before writing anything: no half-initialised directory.
+    if args.out.exists() {
+        return Err(exists(&args.out));
+    }
+    for (name, bytes) in DATA {
+        let path = dir.join(name);
+        if path.exists() && fs::read(&path).ok().as_deref() != Some(bytes) {
+            return Err(exists(&path));
+        }
+    }
+    for (name, bytes) in DATA {
+        write_new(&dir.join(name), bytes)?;
+    }
+    write_new(&args.out, text.as_bytes())?;
+    outln!(
+        "wrote {} (from {source}) and its data/ beside it; next: hevsize validate --vehicle {}",
+        args.out.display(),
+        args.out.display()
+    );
+    Ok(())
+}
+
+fn exists(path: &Path) -> Failure {
+    Failure::Usage(format!(
+        "{} exists: hevsize init never replaces a file; choose another --out",
+        path.display()
+    ))
+}
+
+/// Writes `bytes` to `path` unless an identical file is there, never replacing another: the
+/// bytes go to a temporary file first, then a hard link puts them in place in one step, which
+/// fails rather than overwrite.
+fn write_new(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
+    if fs::read(path).ok().as_deref() == Some(bytes) {
+        return Ok(());
+    }
+    let fail = |e: std::io::Error| Failure::Usage(format!("cannot write {}: {e}", path.display()));
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        fs::create_dir_all(parent).map_err(fail)?;
+    }
+    let name = path
+        .file_name()
+        .map_or_else(|| "spec".into(), |n| n.to_string_lossy().into_owned());
+    let temp = path.with_file_name(format!(".{name}.init-{}", std::process::id()));
+    fs::write(&temp, bytes).map_err(fail)?;
+    let linked = fs::hard_link(&temp, path);
+    let _ = fs::remove_file(&temp);
+    match linked {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Err(exists(path)),
+        Err(e) => Err(fail(e)),
+    }
+}
