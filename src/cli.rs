@@ -17,6 +17,9 @@ pub struct Cli {
     pub command: Command,
 }
 
+/// The cycle of every command unless `--cycle` names another.
+pub const DEFAULT_CYCLE: &str = "wltc_class3b";
+
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Drive a vehicle over a cycle and report the trace and its totals.
@@ -33,6 +36,9 @@ pub enum Command {
     Capacity(CapacityArgs),
     /// List the built-in drive cycles: duration, distance, maximum and mean speed, phases.
     Cycles(CyclesArgs),
+    /// Write a complete, commented starting spec (one of the shipped vehicles, with its fuel map
+    /// beside it) to edit for your own vehicle.
+    Init(InitArgs),
     /// Sweep a design space from a plan (vehicles, cycles, axes of spec fields, an evaluation):
     /// one row per point in points.csv, the Pareto front of the plan's objectives in
     /// summary.toml and pareto_front.svg. Runs whole, or as one shard of a batch job.
@@ -53,10 +59,12 @@ pub struct CommonArgs {
     /// and `speed_kmh` or `speed_m_s` columns (and optionally `phase`); samples at most 60 s
     /// apart, speeds at most 400 km/h. The WLTP procedures run on any cycle; the summary notes
     /// one that is not a WLTC.
-    #[arg(long, value_name = "NAME|PATH", default_value = "wltc_class3b")]
+    #[arg(long, value_name = "NAME|PATH", default_value = DEFAULT_CYCLE)]
     pub cycle: String,
     /// Out dir for the report: a new or empty directory, or an earlier hevsize report, which is
-    /// replaced whole [default: hevsize-out/<vehicle stem>/<command>/].
+    /// replaced whole [default: hevsize-out/<vehicle stem>/<command>/, `simulate-ecms` or
+    /// `simulate-ice-only` for simulate, with `-<cycle>` added for a cycle other than the
+    /// default].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Print the summary as JSON on stdout instead of the text summary; on an error, a JSON
@@ -111,6 +119,9 @@ pub struct ValidateArgs {
     /// Also check a drive cycle (a built-in name or a CSV file) and print its figures.
     #[arg(long, value_name = "NAME|PATH")]
     pub cycle: Option<String>,
+    /// Print what was understood as JSON on stdout instead of the text.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Debug, Args)]
@@ -286,4 +297,24 @@ pub struct MergeArgs {
     /// Print the summary as JSON on stdout.
     #[arg(long)]
     pub json: bool,
+}
+
+/// The shipped vehicle a new spec starts from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum InitKind {
+    /// The 350 V plug-in hybrid (vehicles/p2_phev.toml), for `capacity`.
+    Phev,
+    /// The 48 V mild hybrid (vehicles/p2_mhev.toml), for `power`.
+    Mhev,
+}
+
+#[derive(Debug, Args)]
+pub struct InitArgs {
+    /// The spec file to write (its fuel map goes to `data/` beside it); an existing file is
+    /// never replaced.
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// The shipped vehicle to start from.
+    #[arg(long, value_enum, default_value = "phev")]
+    pub from: InitKind,
 }

@@ -6,6 +6,7 @@ mod cycles;
 mod flags;
 mod fuel_map_csv;
 mod golden;
+mod init;
 mod misses;
 #[cfg(target_os = "linux")]
 mod out_dir;
@@ -19,6 +20,7 @@ mod spec_mutations;
 mod sweep;
 mod sweep_scale;
 mod utility_factor;
+mod validate;
 mod validation_doc;
 
 /// Asserts that two report directories hold the same `files` files, byte for byte, besides the
