@@ -43,10 +43,7 @@ fn parse(csv: &str) -> Cycle {
 fn run(vehicle: &Vehicle, cycle: &Cycle, demand: &Demand) -> Run {
     let policy = SPolicy::Constant(2.5);
     let soc = vehicle.drive.soc_initial;
-    let start = Start {
-        soc,
-        level: policy.initial_level(soc),
-    };
+    let start = Start::new(soc, policy.initial_level(soc));
     simulate(
         vehicle,
         demand,

@@ -23,10 +23,7 @@ fn run(file: &str, bencher: divan::Bencher) {
     let (vehicle, cycle, demand) = setup(file);
     let policy = vehicle.drive.ecms.policy;
     let soc = vehicle.drive.soc_initial;
-    let start = Start {
-        soc,
-        level: policy.initial_level(soc),
-    };
+    let start = Start::new(soc, policy.initial_level(soc));
     bencher.bench(|| {
         simulate(
             &vehicle,

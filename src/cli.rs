@@ -84,8 +84,10 @@ pub struct SimulateArgs {
         allow_negative_numbers = true
     )]
     pub s: Option<f64>,
-    /// Tune s (S_mid for the hysteresis policy) so the cycle ends at its starting SoC within the
-    /// WLTP balance criterion (ECMS only).
+    /// Tune s so the cycle ends at its starting SoC within the WLTP balance criterion (ECMS
+    /// only): the adaptive policy's s0 around the starting SoC when the spec gives
+    /// `[ecms.adaptive]`, else the constant s or S_mid. The default for a spec whose policy is
+    /// not the hysteresis one, unless `--s` fixes s.
     #[arg(long)]
     pub tune_cs: bool,
     /// Starting SoC, in the battery's SoC window [default: the spec's soc_initial].

@@ -30,6 +30,19 @@ pub enum Manager {
 pub struct Start {
     pub soc: f64,
     pub level: Level,
+    /// The adaptive policy's integral of the SoC error, s (zero for the other policies).
+    pub soc_error_integral_s: f64,
+}
+
+impl Start {
+    /// A start at `soc` in `level`, with no SoC error integrated yet.
+    pub fn new(soc: f64, level: Level) -> Self {
+        Start {
+            soc,
+            level,
+            soc_error_integral_s: 0.0,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -214,6 +227,7 @@ pub fn simulate(
     });
     let mut soc = start.soc;
     let mut level = start.level;
+    let mut integral_s = start.soc_error_integral_s;
     let mut s_range: Option<(f64, f64)> = None;
     let drive = &vehicle.drive;
     let ecms = Ecms {
@@ -227,8 +241,9 @@ pub fn simulate(
         let (outcome, s) = match manager {
             Manager::IceOnly => (ice_only_step(vehicle, step, options)?, f64::NAN),
             Manager::Ecms(policy) => {
-                let (next, s) = policy.step(level, soc);
+                let (next, s) = policy.step(level, soc, integral_s);
                 level = next;
+                integral_s = policy.integral_after(level, soc, step.duration_s, integral_s);
                 s_range = Some(s_range.map_or((s, s), |(lo, hi)| (lo.min(s), hi.max(s))));
                 // A miss is counted as in the conventional vehicle: the step delivers what it
                 // can, and where it can deliver nothing the driveline is opened.
@@ -268,7 +283,11 @@ pub fn simulate(
         phases: phase_totals,
         totals,
         start,
-        end: Start { soc, level },
+        end: Start {
+            soc,
+            level,
+            soc_error_integral_s: integral_s,
+        },
         s_range,
     })
 }

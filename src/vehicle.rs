@@ -1,5 +1,6 @@
 //! A checked vehicle: the components in SI units, as `spec` builds them.
 
+use crate::ems::adaptive::PiGains;
 use crate::ems::equivalence::SPolicy;
 use crate::powertrain::{
     battery::Battery, engine::Engine, motor::Motor, road::Body, transmission::Transmission,
@@ -37,6 +38,9 @@ pub struct EcmsSettings {
     /// Pure electric driving (K0 open in traction) only up to this vehicle speed: unlimited for
     /// a plug-in, creeping speed for a mild hybrid (paper Table 1: no pure electric mode).
     pub electric_drive_max_speed_m_s: f64,
+    /// The adaptive policy's gains, which every charge-sustaining run uses when given
+    /// ([`crate::wltp::tuner::sustaining_policy`]).
+    pub adaptive_gains: Option<PiGains>,
 }
 
 /// The hybrid's electric drive: machine, battery and their controller.

@@ -150,14 +150,14 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
     // 1. The ICE-only run and its braking demand at the EM's place.
     progress.say("power: ICE-only run");
     let ice_demand = Demand::new(vehicle, cycle, 0.0);
-    let start = Start {
-        soc: vehicle.drive.soc_initial,
-        level: vehicle
+    let start = Start::new(
+        vehicle.drive.soc_initial,
+        vehicle
             .drive
             .ecms
             .policy
             .initial_level(vehicle.drive.soc_initial),
-    };
+    );
     let ice = simulate(
         vehicle,
         &ice_demand,
@@ -299,6 +299,9 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
         validation_failures: failures,
     };
 
+    for warning in summary.validation.iter().filter_map(|r| r.warning.as_ref()) {
+        errln!("warning: {warning}");
+    }
     let distribution =
         braking_distribution(&points, SPEED_BIN_RPM * RPM_TO_RAD_S, POWER_BIN_KW * 1e3);
     let dir = out_dir(&args.common, "power");

@@ -8,6 +8,7 @@ use hevsize::report::summary::{PhaseSummary, SpanSummary, phase_summaries};
 use hevsize::report::trace::trace_csv;
 use hevsize::sim::{Manager, Options, Run, Start, simulate};
 use hevsize::wltp::charge_sustaining::{CsCheck, TuneError, balance_fraction, tune_s};
+use hevsize::wltp::tuner::sustaining_policy;
 
 use super::flags::{MAX_EQUIVALENCE_FACTOR, between};
 use super::{Failure, Header, finish, load, open_out_dir, out_dir, to_toml};
@@ -82,10 +83,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
         keep_trace: true,
     };
     let mut policy = args.s.map(SPolicy::Constant).unwrap_or(drive.ecms.policy);
-    let start = Start {
-        soc,
-        level: policy.initial_level(soc),
-    };
+    let start = Start::new(soc, policy.initial_level(soc));
     let run_with = |p: SPolicy| -> Result<Run, Failure> {
         let manager = if ice_only {
             Manager::IceOnly
@@ -95,7 +93,16 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
         Ok(simulate(vehicle, &demand, phases, manager, start, options)?)
     };
     let mut evaluations = None;
-    let run = if args.tune_cs {
+    // Without a fixed --s, a vehicle that does not deplete by hysteresis is tuned for charge
+    // sustaining: its spec's s is only a starting value.
+    let tune_cs = !ice_only
+        && (args.tune_cs || (args.s.is_none() && !matches!(policy, SPolicy::Hysteresis(_))));
+    // A charge-sustaining run holds the start SoC: under the adaptive policy when the spec gives
+    // its gains (a hysteresis policy keeps its S_mid tuning without).
+    if tune_cs && drive.ecms.adaptive_gains.is_some() {
+        policy = sustaining_policy(&drive.ecms, soc, policy.sustaining_s());
+    }
+    let run = if tune_cs {
         let quick = Options {
             keep_trace: false,
             ..options
@@ -138,14 +145,14 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
         input: Input {
             header: loaded.header(
                 &args.common,
-                args.tune_cs
-                    .then_some("the WLTP charge-sustaining balance criterion of --tune-cs"),
+                tune_cs.then_some("the WLTP charge-sustaining balance criterion of --tune-cs"),
             ),
             ems: if ice_only { "ice-only" } else { "ecms" },
             s_policy: match (ice_only, policy) {
                 (true, _) => "none",
                 (false, SPolicy::Constant(_)) => "constant",
                 (false, SPolicy::Hysteresis(_)) => "soc_hysteresis",
+                (false, SPolicy::Adaptive(_)) => "adaptive",
             },
             battery_mass_kg,
         },

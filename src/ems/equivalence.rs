@@ -5,6 +5,9 @@
 //!   deplete; `S_mid` once the SoC falls below `SoC_max,1`, to sustain, back to `S_low` only above
 //!   `SoC_max,2`; `S_high` below `SoC_min,1`, to protect the battery, back to `S_mid` above
 //!   `SoC_min,2`. Thresholds are ordered `SoC_min,1 < SoC_min,2 <= SoC_max,1 < SoC_max,2`.
+//! - Adaptive ([`Adaptive`]): `s` corrected from the SoC error, proportional-integral.
+
+use super::adaptive::Adaptive;
 
 /// The three levels of the hysteresis policy.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -64,6 +67,7 @@ impl Hysteresis {
 pub enum SPolicy {
     Constant(f64),
     Hysteresis(Hysteresis),
+    Adaptive(Adaptive),
 }
 
 impl SPolicy {
@@ -71,33 +75,50 @@ impl SPolicy {
         match self {
             SPolicy::Constant(_) => Level::Mid,
             SPolicy::Hysteresis(h) => h.initial_level(soc),
+            SPolicy::Adaptive(a) => a.initial_level(soc),
         }
     }
 
-    /// The policy with its sustaining factor set to `s`: the constant itself, or S_mid.
+    /// The policy with its sustaining factor set to `s`: the constant itself, S_mid, or s0.
     pub fn with_sustaining_s(self, s: f64) -> Self {
         match self {
             SPolicy::Constant(_) => SPolicy::Constant(s),
             SPolicy::Hysteresis(h) => SPolicy::Hysteresis(Hysteresis { s_mid: s, ..h }),
+            SPolicy::Adaptive(a) => SPolicy::Adaptive(Adaptive { s0: s, ..a }),
         }
     }
 
-    /// The sustaining factor: the constant, or S_mid.
+    /// The sustaining factor: the constant, S_mid, or s0.
     pub fn sustaining_s(&self) -> f64 {
         match self {
             SPolicy::Constant(s) => *s,
             SPolicy::Hysteresis(h) => h.s_mid,
+            SPolicy::Adaptive(a) => a.s0,
         }
     }
 
-    /// The level and `s` for a step that starts at `soc` in `level`.
-    pub fn step(&self, level: Level, soc: f64) -> (Level, f64) {
+    /// The level and `s` for a step that starts at `soc` in `level`, with the adaptive policy's
+    /// SoC-error integral so far (ignored by the others).
+    pub fn step(&self, level: Level, soc: f64, soc_error_integral_s: f64) -> (Level, f64) {
         match self {
             SPolicy::Constant(s) => (level, *s),
             SPolicy::Hysteresis(h) => {
                 let next = h.next_level(level, soc);
                 (next, h.s(next))
             }
+            SPolicy::Adaptive(a) => {
+                let next = a.next_level(level, soc);
+                (next, a.s(next, soc, soc_error_integral_s))
+            }
+        }
+    }
+
+    /// The SoC-error integral after a step of `dt_s` from `soc` in `level` (zero but for the
+    /// adaptive policy).
+    pub fn integral_after(&self, level: Level, soc: f64, dt_s: f64, integral_s: f64) -> f64 {
+        match self {
+            SPolicy::Adaptive(a) => a.integral_after(level, soc, dt_s, integral_s),
+            _ => integral_s,
         }
     }
 }
@@ -127,7 +148,7 @@ mod tests {
         for soc in [
             0.9, 0.26, 0.249, 0.26, 0.27, 0.21, 0.199, 0.21, 0.221, 0.26, 0.271,
         ] {
-            let (l, s) = p.step(level, soc);
+            let (l, s) = p.step(level, soc, 0.0);
             level = l;
             seen.push(s);
         }
@@ -141,7 +162,7 @@ mod tests {
     fn constant_is_constant() {
         let p = SPolicy::Constant(2.0);
         let level = p.initial_level(0.1);
-        assert_eq!(p.step(level, 0.99).1, 2.0);
-        assert_eq!(p.step(level, 0.01).1, 2.0);
+        assert_eq!(p.step(level, 0.99, 0.0).1, 2.0);
+        assert_eq!(p.step(level, 0.01, 0.0).1, 2.0);
     }
 }

@@ -324,6 +324,7 @@ pub mod validation {
     use crate::sizing::pack::{PackDesign, design_pack};
     use crate::vehicle::Vehicle;
     use crate::wltp::charge_sustaining::{CsCheck, TuneError, balance_fraction, tune_s};
+    use crate::wltp::tuner::sustaining_policy;
 
     /// An EM of `max_power_w` and `base_speed_rad_s` from the vehicle's EM design, the battery
     /// its currents need, and the vehicle that carries both.
@@ -409,6 +410,10 @@ pub mod validation {
         pub recovered_share_eq13: f64,
         pub soc_peak_to_peak: f64,
         pub charge_sustaining: CsCheck,
+        /// Set when the simulated recovery is less than half eq. 13's: the run cannot be
+        /// trusted as a check of the sizing.
+        #[serde(skip_serializing_if = "Option::is_none")]
+        pub warning: Option<String>,
     }
 
     /// A validated design with its run (trace kept).
@@ -427,8 +432,13 @@ pub mod validation {
         Tune { power_kw: f64, source: TuneError },
     }
 
-    /// Tunes a constant `s` for charge sustenance on the design and reports its fuel and
-    /// recovered energy against the ICE-only fuel and the ICE-only braking points.
+    /// Tunes `s` for charge sustenance on the design (the adaptive policy around the start SoC
+    /// when the spec gives its gains, else a constant `s`) and reports its fuel and recovered
+    /// energy against the ICE-only fuel and the ICE-only braking points.
+    ///
+    /// The run starts at the charge-sustaining level, the middle of the SoC window, whatever
+    /// the spec's `soc_initial` (a plug-in's is its full charge, where braking energy has
+    /// nowhere to go and the recovery eq. 13 predicts cannot happen).
     pub fn validate(
         base: &Vehicle,
         cycle: &Cycle,
@@ -442,13 +452,11 @@ pub mod validation {
         let v = &design.vehicle;
         let demand = Demand::new(v, cycle, v.drive.battery.mass_kg());
         let phases = cycle.phases.len();
-        let soc = v.drive.soc_initial;
-        let start = |policy: SPolicy| Start {
-            soc,
-            level: policy.initial_level(soc),
-        };
+        let battery = &v.drive.battery;
+        let soc = 0.5 * (battery.soc_min + battery.soc_max);
+        let start = |policy: SPolicy| Start::new(soc, policy.initial_level(soc));
         let run_at = |s: f64, keep_trace: bool| {
-            let policy = SPolicy::Constant(s);
+            let policy = sustaining_policy(&v.drive.ecms, soc, s);
             simulate(
                 v,
                 &demand,
@@ -505,7 +513,62 @@ pub mod validation {
             ),
             soc_peak_to_peak: (hi.max(soc) - lo.min(soc)).max(0.0),
             charge_sustaining: CsCheck::of_run(&run, &demand, cycle),
+            warning: None,
+        };
+        let row = Row {
+            warning: recovery_warning(&row),
+            ..row
         };
         Ok(Validated { row, run, design })
+    }
+
+    /// The warning for a run whose simulated recovery is less than half eq. 13's.
+    fn recovery_warning(row: &Row) -> Option<String> {
+        (row.recovered_share_simulated < 0.5 * row.recovered_share_eq13).then(|| {
+            format!(
+                "{:.1} kW EM: the simulated recovery, {:.1} % of the braking energy, is less than half the {:.1} % of eq. 13",
+                row.max_power_kw,
+                100.0 * row.recovered_share_simulated,
+                100.0 * row.recovered_share_eq13
+            )
+        })
+    }
+
+    #[cfg(test)]
+    mod tests {
+        use super::*;
+        use crate::sim::Totals;
+
+        fn row(simulated: f64, eq13: f64) -> Row {
+            Row {
+                max_power_kw: 28.0,
+                base_speed_rpm: 1300.0,
+                peak_torque_nm: 205.7,
+                battery_capacity_ah: 10.0,
+                pack_cells_in_series: 95,
+                pack_cells_in_parallel: 2,
+                s: 1.0,
+                fuel_l_100km: 8.0,
+                fuel_saving: 0.1,
+                recovered_share_simulated: simulated,
+                recovered_share_eq13: eq13,
+                soc_peak_to_peak: 0.05,
+                charge_sustaining: CsCheck::new(&Totals::default(), 1.0, 0.005),
+                warning: None,
+            }
+        }
+
+        #[test]
+        fn a_recovery_under_half_of_eq13_is_a_warning() {
+            // The case: 38 % simulated where eq. 13 says 97 %.
+            let w = recovery_warning(&row(0.38, 0.97)).expect("a warning");
+            assert_eq!(
+                w,
+                "28.0 kW EM: the simulated recovery, 38.0 % of the braking energy, is less than half the 97.0 % of eq. 13"
+            );
+            // Half exactly is not under half; the shipped runs are within a point of eq. 13.
+            assert_eq!(recovery_warning(&row(0.485, 0.97)), None);
+            assert_eq!(recovery_warning(&row(0.899, 0.902)), None);
+        }
     }
 }

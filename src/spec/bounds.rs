@@ -330,6 +330,16 @@ pub(super) const S_SEARCH: Bounds = Bounds::above(
     100.0,
     "the tuner's range of s, which is about 1-3 (eq. 8)",
 );
+pub(super) const ADAPTIVE_KP: Bounds = Bounds::closed(
+    0.0,
+    1_000.0,
+    "per unit SoC: 1000 moves s by 10 for a 1-point SoC error, far past the s of about 1-3",
+);
+pub(super) const ADAPTIVE_KI_PER_S: Bounds = Bounds::closed(
+    0.0,
+    10.0,
+    "per unit SoC and second: 10 moves s by 0.1 a second for a 1-point error, faster than any cycle's SoC",
+);
 pub(super) const ELECTRIC_DRIVE_MAX_SPEED_KMH: Bounds =
     Bounds::closed(0.0, 500.0, "from never to any road speed");
 

@@ -1,18 +1,25 @@
 //! `[ecms]` and `[ecms.hysteresis]`: the controller's grid and the equivalence-factor policy.
 
 use super::bounds::{
-    ELECTRIC_DRIVE_MAX_SPEED_KMH, EQUIVALENCE_FACTOR, ICE_MAX_EFFICIENCY, S_SEARCH,
-    TORQUE_GRID_POINTS,
+    ADAPTIVE_KI_PER_S, ADAPTIVE_KP, ELECTRIC_DRIVE_MAX_SPEED_KMH, EQUIVALENCE_FACTOR,
+    ICE_MAX_EFFICIENCY, S_SEARCH, TORQUE_GRID_POINTS,
 };
 use super::error::SpecError;
 use super::locate::Ctx;
 use super::schema::{EcmsSpec, SPolicySpec};
+use crate::ems::adaptive::{Adaptive, PiGains};
 use crate::ems::equivalence::{Hysteresis, SPolicy};
 use crate::powertrain::battery::Battery;
 use crate::vehicle::EcmsSettings;
 
-/// The ECMS settings; the hysteresis bands must lie inside `battery`'s SoC window.
-pub(super) fn build(c: &Ctx, e: &EcmsSpec, battery: &Battery) -> Result<EcmsSettings, SpecError> {
+/// The ECMS settings; the hysteresis bands and the adaptive reference must lie inside
+/// `battery`'s SoC window; the adaptive policy sustains `soc_initial` unless told otherwise.
+pub(super) fn build(
+    c: &Ctx,
+    e: &EcmsSpec,
+    battery: &Battery,
+    soc_initial: f64,
+) -> Result<EcmsSettings, SpecError> {
     let n = c.whole(
         "ecms.torque_grid_points",
         e.torque_grid_points,
@@ -26,7 +33,42 @@ pub(super) fn build(c: &Ctx, e: &EcmsSpec, battery: &Battery) -> Result<EcmsSett
         hi,
         &format!("above s_search_min ({lo})"),
     )?;
+    let (lo_soc, hi_soc) = (battery.soc_min, battery.soc_max);
+    let adaptive = match &e.adaptive {
+        Some(a) => {
+            let gains = PiGains {
+                kp: c.range("ecms.adaptive.kp", a.kp, ADAPTIVE_KP)?,
+                ki_per_s: c.range("ecms.adaptive.ki_per_s", a.ki_per_s, ADAPTIVE_KI_PER_S)?,
+            };
+            if let Some(soc) = a.soc_ref {
+                c.check(
+                    soc > lo_soc && soc < hi_soc,
+                    "ecms.adaptive.soc_ref",
+                    soc,
+                    &format!("inside the SoC window ({lo_soc}, {hi_soc})"),
+                )?;
+            }
+            Some((gains, a.soc_ref.unwrap_or(soc_initial)))
+        }
+        None => None,
+    };
     let policy = match e.s_policy {
+        SPolicySpec::Adaptive => {
+            let s =
+                e.s.ok_or_else(|| c.err("ecms.s", "the adaptive policy needs `s` (its s0)"))?;
+            let (gains, soc_ref) = adaptive.ok_or_else(|| {
+                c.err(
+                    "ecms.adaptive",
+                    "the adaptive policy needs an [ecms.adaptive] table",
+                )
+            })?;
+            SPolicy::Adaptive(Adaptive {
+                s0: c.range("ecms.s", s, EQUIVALENCE_FACTOR)?,
+                gains,
+                soc_ref,
+                deplete_s: None,
+            })
+        }
         SPolicySpec::Constant => {
             let s =
                 e.s.ok_or_else(|| c.err("ecms.s", "the constant policy needs `s`"))?;
@@ -55,7 +97,6 @@ pub(super) fn build(c: &Ctx, e: &EcmsSpec, battery: &Battery) -> Result<EcmsSett
                 h.s_high,
                 &format!(">= s_mid ({})", h.s_mid),
             )?;
-            let (lo_soc, hi_soc) = (battery.soc_min, battery.soc_max);
             c.check(
                 h.soc_min_1 > lo_soc && h.soc_min_1 < hi_soc,
                 &f("soc_min_1"),
@@ -127,5 +168,6 @@ pub(super) fn build(c: &Ctx, e: &EcmsSpec, battery: &Battery) -> Result<EcmsSett
             }
             None => f64::INFINITY,
         },
+        adaptive_gains: adaptive.map(|(gains, _)| gains),
     })
 }

@@ -173,6 +173,17 @@ pub(super) struct EcmsSpec {
     pub(super) s_search_max: f64,
     pub(super) electric_drive_max_speed_kmh: Option<f64>,
     pub(super) hysteresis: Option<HysteresisSpec>,
+    pub(super) adaptive: Option<AdaptiveSpec>,
+}
+
+/// `[ecms.adaptive]`: the gains of the adaptive policy, and of every charge-sustaining run.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct AdaptiveSpec {
+    pub(super) kp: f64,
+    pub(super) ki_per_s: f64,
+    /// The SoC the adaptive policy sustains; the start SoC when absent.
+    pub(super) soc_ref: Option<f64>,
 }
 
 /// `ecms.s_policy`: how the equivalence factor is chosen (eq. 8).
@@ -183,11 +194,13 @@ pub(super) enum SPolicySpec {
     Constant,
     /// `s` from the SoC, by the `[ecms.hysteresis]` table.
     SocHysteresis,
+    /// `s` corrected from the SoC error, by the `[ecms.adaptive]` gains.
+    Adaptive,
 }
 
 impl SPolicySpec {
     /// The policies as the spec names them, for the message on an unknown one.
-    pub(super) const NAMES: &str = "`constant` and `soc_hysteresis`";
+    pub(super) const NAMES: &str = "`constant`, `soc_hysteresis` and `adaptive`";
 }
 
 #[derive(Debug, Deserialize)]

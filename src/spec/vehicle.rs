@@ -24,7 +24,6 @@ pub(super) fn build(c: &Ctx, s: SpecFile) -> Result<Vehicle, SpecError> {
     let motor = motor::build(c, &s.motor)?;
     let battery = battery::build(c, &s.battery)?;
     let auxiliary = auxiliary(c, &s.auxiliary)?;
-    let ecms = ecms::build(c, &s.ecms, &battery)?;
     let b = &s.battery;
     let soc_initial = b.soc_initial;
     c.check(
@@ -33,6 +32,7 @@ pub(super) fn build(c: &Ctx, s: SpecFile) -> Result<Vehicle, SpecError> {
         soc_initial,
         &format!("inside the SoC window [{}, {}]", b.soc_min, b.soc_max),
     )?;
+    let ecms = ecms::build(c, &s.ecms, &battery, soc_initial)?;
     let vehicle = Vehicle {
         name: s.name,
         body,

@@ -5,6 +5,22 @@
 //! reaches the S_mid band, then one charge-sustaining confirmation cycle (see
 //! [`run_cd_cs_test`]). The confirmation cycle's break-off and balance criteria are reported
 //! with the results.
+//!
+//! The confirmation cycle must be a charge-sustaining run: GTR 15 Annex 8 ends the
+//! charge-depleting test at the cycle in which the break-off criterion is first met, and takes
+//! FC_CS from the charge-sustaining operation that follows, balanced by its own criterion; the
+//! paper (5.1.2) depletes to the 25 % minimum and then sustains there. The hysteresis policy of
+//! Figure 8 does not guarantee that: with S_mid just above the sustaining factor the SoC climbs
+//! past soc_max_2 and S_low returns, with it just below the SoC sinks; on some packs no S_mid
+//! balances, and where one does, the cycle mixes depletion and sustaining, so FC_CS jumped
+//! between neighbouring capacities. With `[ecms.adaptive]` gains, the transition and
+//! confirmation cycles therefore run S_low until the SoC falls below soc_max_1 and from then on,
+//! for good, the adaptive ECMS around soc_max_1 starting from S_mid
+//! ([`crate::ems::adaptive`]): the vehicle's charge-sustaining operation, held at the paper's
+//! 25 % level. S_mid is tuned on the confirmation cycle's balance as before; the SoC feedback
+//! makes that balance a smooth function of S_mid, so FC_CS is the fuel of a charge-sustaining
+//! run of that pack from that SoC (tests/integration/cd_cs_ground.rs checks it against a
+//! standalone one within 1.5 %). Without the gains the spec's policy runs throughout.
 
 use serde::Serialize;
 
@@ -13,9 +29,10 @@ use super::ovc::{charge_depleting_range_km, equivalent_all_electric_range_km, we
 use super::utility_factor::UtilityFactor;
 use crate::cycle::Cycle;
 use crate::demand::Demand;
+use crate::ems::adaptive::Adaptive;
 use crate::ems::equivalence::{Level, SPolicy};
 use crate::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
-use crate::vehicle::Vehicle;
+use crate::vehicle::{EcmsSettings, Vehicle};
 
 /// The most cycles a test may take before it is called infeasible.
 pub const MAX_CYCLES: usize = 40;
@@ -185,10 +202,7 @@ pub fn run_cd_cs_test(
     };
     let base = drive.ecms.policy;
     let soc = drive.soc_initial;
-    let mut state = Start {
-        soc,
-        level: base.initial_level(soc),
-    };
+    let mut state = Start::new(soc, base.initial_level(soc));
     // Cycles at S_low throughout: independent of S_mid.
     let mut cycles = Vec::new();
     loop {
@@ -204,12 +218,13 @@ pub fn run_cd_cs_test(
         cycles.push(keep(run, &mut peaks_a));
     }
     let transition_start = state;
+    let sustaining = sustaining_after_depletion(base, &drive.ecms);
     let run_with = |s_mid: f64, from: Start, options: Options| {
         simulate(
             vehicle,
             demand,
             phases,
-            Manager::Ecms(base.with_sustaining_s(s_mid)),
+            Manager::Ecms(sustaining.with_sustaining_s(s_mid)),
             from,
             options,
         )
@@ -254,6 +269,22 @@ fn base_low(policy: SPolicy) -> f64 {
     match policy {
         SPolicy::Constant(s) => s,
         SPolicy::Hysteresis(h) => h.s_low,
+        SPolicy::Adaptive(a) => a.deplete_s.unwrap_or(a.s0),
+    }
+}
+
+/// The policy of the transition and confirmation cycles: with adaptive gains, the hysteresis
+/// policy's S_low until the SoC falls below soc_max_1, then the adaptive policy around
+/// soc_max_1 from S_mid, for good (see the module doc); without, the spec's policy.
+fn sustaining_after_depletion(base: SPolicy, settings: &EcmsSettings) -> SPolicy {
+    match (base, settings.adaptive_gains) {
+        (SPolicy::Hysteresis(h), Some(gains)) => SPolicy::Adaptive(Adaptive {
+            s0: h.s_mid,
+            gains,
+            soc_ref: h.soc_max_1,
+            deplete_s: Some(h.s_low),
+        }),
+        _ => base,
     }
 }
 

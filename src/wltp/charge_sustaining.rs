@@ -7,9 +7,10 @@
 //!   allowance follows the cycle driven ([`balance_fraction`]), not its count of phases.
 //!
 //! The search ([`tune_s`]) looks for the `s` at which the battery stops depleting: the battery
-//! energy change rises with `s` (a dearer electricity charges more), by steps where the ECMS
-//! changes its choices.
+//! energy change rises with `s` (a dearer electricity charges more): smoothly under the adaptive
+//! policy, by steps where the ECMS changes its choices under a constant one.
 
+use super::tuner::{Found, Probe, find_balance};
 use crate::cycle::{Cycle, Standard};
 use crate::demand::Demand;
 use crate::sim::{Run, Totals, TraceMiss};
@@ -108,131 +109,60 @@ pub enum TuneError {
     Miss(#[from] TraceMiss),
 }
 
-/// Points of the geometric scan of `[s_min, s_max]`, ends included.
-const SCAN_POINTS: usize = 9;
-
-/// Bisection stops when the bracket is this narrow, relative to `s`.
-const RELATIVE_WIDTH: f64 = 1e-3;
+/// The search aims at this share of the balance allowance, so that a tuned run's fuel does not
+/// wander with where in the allowance the first balanced run happened to land; a run inside the
+/// allowance but not the aim is taken when the search finds no better.
+const AIM: f64 = 0.1;
 
 /// Finds the `s` in `[s_min, s_max]` that sustains charge for `run_at(s)` within a balance
 /// allowance of `limit` of the fuel energy ([`balance_fraction`]).
 ///
-/// A geometric scan of the range looks for the first `s` at which the battery energy change
-/// turns from negative to non-negative, preferring a pair of runs held at that one `s` all
-/// through: a hysteresis policy can also balance a cycle by switching between its levels (S_mid
-/// and S_high below the sustaining `s`, S_mid and S_low above it), which the paper's tuning of
-/// S_mid does not mean. Bisection narrows that bracket to 0.1 % of `s`, and the end of smaller
-/// change must meet the balance criterion; where the ECMS jumps across the allowance there, the
-/// next crossing is tried, then the first balanced scan point.
+/// A root finder ([`super::tuner::find_balance`]: secant, then Illinois regula falsi once the
+/// sign change is bracketed) on the battery energy change, from the geometric middle of the
+/// range, stopping at the first run inside a tenth of the allowance ([`AIM`]). Under the adaptive policy the change is
+/// a smooth function of `s0`; under a constant `s` it rises by steps where the ECMS changes its
+/// choices, and where a step jumps across the allowance the closest run is reported.
 pub fn tune_s(
     mut run_at: impl FnMut(f64) -> Result<Run, TraceMiss>,
     s_min: f64,
     s_max: f64,
     limit: f64,
 ) -> Result<Tuned, TuneError> {
-    let mut evaluations = 0;
-    let mut eval = |s: f64| -> Result<Point, TraceMiss> {
-        evaluations += 1;
+    let eval = |s: f64| -> Result<Probe<Run>, TraceMiss> {
         let run = run_at(s)?;
         let change_wh = run.totals.ress_energy_change_wh;
-        let balanced = change_wh.abs() <= limit * run.totals.fuel_energy_j / 3600.0;
-        // Whether every step ran at this s.
-        let held = run.s_range.is_none_or(|range| range == (s, s));
-        Ok(Point {
+        Ok(Probe {
             s,
             change_wh,
-            balanced,
-            held,
+            balanced: change_wh.abs() <= AIM * limit * run.totals.fuel_energy_j / 3600.0,
             run,
         })
     };
-    let scan = (0..SCAN_POINTS)
-        .map(|k| eval(s_min * (s_max / s_min).powf(k as f64 / (SCAN_POINTS - 1) as f64)))
-        .collect::<Result<Vec<_>, _>>()?;
-    let crossings: Vec<usize> = {
-        let crossing_at = |k: &usize, held_only: bool| {
-            let (a, b) = (&scan[*k], &scan[*k + 1]);
-            a.change_wh < 0.0 && b.change_wh >= 0.0 && (!held_only || (a.held && b.held))
-        };
-        let ks: Vec<usize> = (0..SCAN_POINTS - 1).collect();
-        let held = ks.iter().copied().filter(|k| crossing_at(k, true));
-        let any = ks.iter().copied().filter(|k| crossing_at(k, false));
-        held.chain(any).collect()
-    };
-    // Each bracketed crossing in turn, then the balanced scan points.
-    let mut found: Option<Point> = None;
-    let mut closest: Option<(f64, f64, f64)> = None;
-    for &k in &crossings {
-        let (mut lo, mut hi) = (scan[k].s, scan[k + 1].s);
-        let (mut lo_p, mut hi_p) = (scan[k].clone(), scan[k + 1].clone());
-        while hi - lo > RELATIVE_WIDTH * hi {
-            let mid = eval(0.5 * (lo + hi))?;
-            if mid.change_wh >= 0.0 {
-                hi = mid.s;
-                hi_p = mid;
-            } else {
-                lo = mid.s;
-                lo_p = mid;
-            }
-        }
-        let best = if lo_p.change_wh.abs() < hi_p.change_wh.abs() {
-            lo_p
-        } else {
-            hi_p
-        };
-        if best.balanced {
-            found = Some(best);
-            break;
-        }
-        let share = best.change_wh.abs() / (best.run.totals.fuel_energy_j / 3600.0);
-        if closest.is_none_or(|c| share < c.2) {
-            closest = Some((best.s, best.change_wh, share));
-        }
-    }
-    let best = match found {
-        Some(p) => p,
-        None => match scan
-            .iter()
-            .position(|p| p.balanced && p.held)
-            .or_else(|| scan.iter().position(|p| p.balanced))
-        {
-            Some(pick) => scan
-                .into_iter()
-                .nth(pick)
-                .expect("the index is in the scan"),
-            None => {
-                return Err(match closest {
-                    Some((s, change_wh, share)) => TuneError::NotBalanced {
-                        s,
-                        change_wh,
-                        share: 100.0 * share,
-                        limit: 100.0 * limit,
-                    },
-                    None => TuneError::NotBracketed {
-                        s_min,
-                        s_max,
-                        change_at_min_wh: scan[0].change_wh,
-                        change_at_max_wh: scan[SCAN_POINTS - 1].change_wh,
-                    },
-                });
-            }
-        },
-    };
-    Ok(Tuned {
-        s: best.s,
-        run: best.run,
+    let (found, evaluations) = find_balance(eval, s_min, s_max, (s_min * s_max).sqrt())?;
+    let within = |p: &Probe<Run>| p.change_wh.abs() <= limit * p.run.totals.fuel_energy_j / 3600.0;
+    let tuned = |p: Probe<Run>| Tuned {
+        s: p.s,
+        run: p.run,
         evaluations,
-    })
-}
-
-/// One evaluation of the search.
-#[derive(Clone)]
-struct Point {
-    s: f64,
-    change_wh: f64,
-    balanced: bool,
-    held: bool,
-    run: Run,
+    };
+    match found {
+        Found::Balanced(p) => Ok(tuned(p)),
+        Found::NotBalanced(p) if within(&p) => Ok(tuned(p)),
+        Found::NotBracketed { at_min, .. } if within(&at_min) => Ok(tuned(at_min)),
+        Found::NotBracketed { at_max, .. } if within(&at_max) => Ok(tuned(at_max)),
+        Found::NotBalanced(p) => Err(TuneError::NotBalanced {
+            s: p.s,
+            change_wh: p.change_wh,
+            share: 100.0 * p.change_wh.abs() / (p.run.totals.fuel_energy_j / 3600.0),
+            limit: 100.0 * limit,
+        }),
+        Found::NotBracketed { at_min, at_max } => Err(TuneError::NotBracketed {
+            s_min,
+            s_max,
+            change_at_min_wh: at_min.change_wh,
+            change_at_max_wh: at_max.change_wh,
+        }),
+    }
 }
 
 #[cfg(test)]

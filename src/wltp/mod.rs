@@ -4,4 +4,5 @@
 pub mod cd_cs;
 pub mod charge_sustaining;
 pub mod ovc;
+pub mod tuner;
 pub mod utility_factor;

@@ -2,11 +2,14 @@
 
 mod bad_input;
 mod capacity;
+mod cd_cs_ground;
+mod charge_sustaining;
 mod cycles;
 mod flags;
 mod fuel_map_csv;
 mod golden;
 mod misses;
+mod no_silent_nonsense;
 #[cfg(target_os = "linux")]
 mod out_dir;
 mod power;

@@ -22,10 +22,7 @@ fn run(v: &Vehicle, cycle: &Cycle, manager: Manager) -> (Run, Demand) {
     };
     let demand = Demand::new(v, cycle, battery_mass_kg);
     let soc = v.drive.soc_initial;
-    let start = Start {
-        soc,
-        level: SPolicy::Constant(2.5).initial_level(soc),
-    };
+    let start = Start::new(soc, SPolicy::Constant(2.5).initial_level(soc));
     let options = Options {
         allow_misses: true,
         keep_trace: true,

@@ -576,10 +576,7 @@ fn perturbed(case: &VehicleCase) -> Vehicle {
 fn run_ecms(v: &Vehicle, policy: SPolicy, keep_trace: bool) -> Result<Run, TraceMiss> {
     let cycle = wltc();
     let soc = v.drive.soc_initial;
-    let start = Start {
-        soc,
-        level: policy.initial_level(soc),
-    };
+    let start = Start::new(soc, policy.initial_level(soc));
     let demand = Demand::new(v, cycle, v.drive.battery.mass_kg());
     let options = Options {
         allow_misses: true,

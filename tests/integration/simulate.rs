@@ -299,20 +299,21 @@ fn tune_cs_converges_on_the_mild_hybrid() {
     assert_tuned("p2_mhev", &r);
     assert_eq!(
         value(&r.summary, "input.s_policy").as_str(),
-        Some("constant")
+        Some("adaptive")
     );
 }
 
 #[test]
 fn tune_cs_converges_on_the_plug_in_hybrid_from_its_cs_level() {
     // The PHEV's charge-sustaining test starts where charge depletion ended (paper 5.1.2: the
-    // 25 % minimum, inside the hysteresis policy's S_mid band); from the spec's 95 % the
-    // policy depletes with S_low whatever S_mid is.
+    // 25 % minimum).
     let r = simulate("p2_phev", &["--tune-cs", "--soc-init", "0.25"]);
     assert_tuned("p2_phev", &r);
+    // A charge-sustaining run holds its start SoC under the adaptive policy (the spec's
+    // [ecms.adaptive] gains), not the hysteresis one, whose S_low takes over above 27 %.
     assert_eq!(
         value(&r.summary, "input.s_policy").as_str(),
-        Some("soc_hysteresis")
+        Some("adaptive")
     );
     assert_within(
         num(&r.summary, "result.soc_initial"),

@@ -27,10 +27,7 @@ fn idle_cycle(seconds: usize) -> Cycle {
 fn run(v: &Vehicle, cycle: &Cycle, soc: f64, s: f64) -> Run {
     let policy = SPolicy::Constant(s);
     let demand = Demand::new(v, cycle, v.drive.battery.mass_kg());
-    let start = Start {
-        soc,
-        level: policy.initial_level(soc),
-    };
+    let start = Start::new(soc, policy.initial_level(soc));
     let options = Options {
         allow_misses: false,
         keep_trace: true,

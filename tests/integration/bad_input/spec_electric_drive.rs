@@ -78,7 +78,7 @@ fn hysteresis_s_mid_below_s_low() {
 #[test]
 fn unknown_s_policy() {
     spec_case(SpecCase::new(
-        "s_policy = \"constant\"",
+        "s_policy = \"adaptive\"",
         "s_policy = \"greedy\"",
         "ecms.s_policy",
         "unknown policy `greedy`",
@@ -88,11 +88,44 @@ fn unknown_s_policy() {
 #[test]
 fn s_policy_that_is_not_a_name() {
     spec_case(SpecCase::new(
-        "s_policy = \"constant\"",
+        "s_policy = \"adaptive\"",
         "s_policy = 3",
         "ecms.s_policy",
-        "a policy is named by a string: valid are `constant` and `soc_hysteresis`",
+        "a policy is named by a string: valid are `constant`, `soc_hysteresis` and `adaptive`",
     ));
+}
+
+#[test]
+fn negative_adaptive_kp() {
+    spec_case(SpecCase::new(
+        "kp = 5.0",
+        "kp = -1.0",
+        "ecms.adaptive.kp",
+        "-1 is out of range",
+    ));
+}
+
+#[test]
+fn adaptive_ki_above_its_range() {
+    spec_case(SpecCase::new(
+        "ki_per_s = 0.0005",
+        "ki_per_s = 20.0",
+        "ecms.adaptive.ki_per_s",
+        "20 is out of range",
+    ));
+}
+
+#[test]
+fn adaptive_reference_outside_the_window() {
+    spec_case(
+        SpecCase::new(
+            "ki_per_s = 0.0005",
+            "ki_per_s = 0.0005\nsoc_ref = 0.9",
+            "ecms.adaptive.soc_ref",
+            "inside the SoC window (0.3, 0.8)",
+        )
+        .at(At::InReplacement("soc_ref = 0.9")),
+    );
 }
 
 #[test]

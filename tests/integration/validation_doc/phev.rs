@@ -236,24 +236,25 @@ pub(super) fn table_4(r: &Runs, out: &mut String) {
         .fold(0.0, f64::max);
     let lo = fc_cs.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = fc_cs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let rise = fc_cs[fc_cs.len() - 1] / fc_cs[0] - 1.0;
     writeln!(
         out,
         "\nReasons, by column:\n\n\
          - **mass**: the capacity at 113 Wh/kg, as the paper.\n\
          - **FC_CS**: Table 4's 6.5-6.9 l/100 km cannot hold at the van's road load (the \
-         argument's eta_ICE,max bound is above it). Ours is also erratic: the charge-sustaining \
-         ECMS is bang-bang and its S_mid tuner lands on different balance points for \
-         neighbouring capacities, so FC_CS ranges over {}-{} l/100 km with jumps of up to {} \
-         l/100 km between neighbours, where the paper's rises smoothly. A change of the road load \
-         by one ulp (the same body as coefficients at another test mass) moves these rows by \
-         several per cent. A separate issue (11) is to fix the tuner; it is left alone here.\n\
+         argument's eta_ICE,max bound is above it). The confirmation cycle is a genuinely \
+         charge-sustaining run (the adaptive ECMS holds the SoC at the 25 % level, \
+         src/wltp/cd_cs.rs), so FC_CS follows the pack's mass: {}-{} l/100 km, steps of at most \
+         {} l/100 km between neighbours, {:+.1} % from 5 to 40 kWh (the paper's: +5.8 %), within \
+         1 % of a straight line in capacity (tests/integration/cd_cs_ground.rs).\n\
          - **FC_CD+CS and CO2**: eq. 1 weights FC_CS by 1 - sum UF_j, so ours are higher by \
-         about FC_CS's difference at large capacities, and carry its jumps.\n\
+         about FC_CS's difference at large capacities.\n\
          - **R_CDA and phi**: the range depends on the road load and the driveline only, and \
          agrees at the van's road load (phi is REFERENCE.md's UF of R_CDA).\n",
         f(lo, 2),
         f(hi, 2),
-        f(jump, 2)
+        f(jump, 2),
+        100.0 * rise
     )
     .unwrap();
 }

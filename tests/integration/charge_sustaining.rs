@@ -1,0 +1,131 @@
+//! Charge sustaining that holds on any cycle (issue 11, item 2): the tuned adaptive ECMS
+//! balances within the WLTP criterion (GTR 15 Annex 8, REFERENCE.md) on the WLTC class 3b and
+//! 3a, steady 50 and 120 km/h, a 300 s urban stop-and-go trace and every built-in cycle, for
+//! both shipped vehicles (the plug-in from its sustaining level, soc_max_1 = 25 %), and on every
+//! cycle with stops burns no more fuel than the conventional vehicle (`--ems ice-only`).
+
+use hevsize::cycle::{Cycle, Standard};
+use hevsize::demand::Demand;
+use hevsize::sim::{Manager, Options, Start, simulate};
+use hevsize::vehicle::Vehicle;
+use hevsize::wltp::charge_sustaining::CsCheck;
+use hevsize::wltp::tuner::charge_sustaining_run;
+
+use super::shipped_vehicle;
+
+fn shipped(stem: &str) -> Vehicle {
+    hevsize::spec::load(&shipped_vehicle(stem)).expect("the shipped spec loads")
+}
+
+/// Ramp up at `accel_m_s2`, hold `speed_kmh` for 600 s, ramp down at 0.8 m/s2, by the second.
+fn steady(speed_kmh: f64, accel_m_s2: f64) -> Cycle {
+    let up = (speed_kmh / 3.6 / accel_m_s2).round() as usize;
+    let down = (speed_kmh / 3.6 / 0.8).round() as usize;
+    let mut csv = String::from("time_s,speed_kmh\n");
+    let mut t = 0;
+    for k in 0..=up {
+        csv.push_str(&format!("{t},{}\n", speed_kmh * k as f64 / up as f64));
+        t += 1;
+    }
+    for _ in 0..600 {
+        csv.push_str(&format!("{t},{speed_kmh}\n"));
+        t += 1;
+    }
+    for k in 1..=down {
+        csv.push_str(&format!(
+            "{t},{}\n",
+            speed_kmh * (1.0 - k as f64 / down as f64)
+        ));
+        t += 1;
+    }
+    Cycle::parse_csv(&format!("steady{speed_kmh}"), &csv).expect("a steady cycle parses")
+}
+
+/// 300 s of stop-and-go: eight stops from 20-45 km/h (1.2 m/s2 up, 1 m/s2 down, 8 s held,
+/// 8 s standing), then standing to 300 s.
+fn urban() -> Cycle {
+    let mut speeds = Vec::new();
+    for v in [25.0, 35.0, 20.0, 40.0, 30.0, 25.0, 45.0, 30.0] {
+        let up = (v / 3.6 / 1.2) as usize + 1;
+        let down = (v / 3.6 / 1.0) as usize + 1;
+        speeds.extend((0..up).map(|k| v * k as f64 / up as f64));
+        speeds.extend(std::iter::repeat_n(v, 8));
+        speeds.extend((0..down).map(|k| v * (1.0 - k as f64 / down as f64)));
+        speeds.extend(std::iter::repeat_n(0.0, 8));
+    }
+    speeds.resize(301, 0.0);
+    let mut csv = String::from("time_s,speed_kmh\n");
+    for (t, v) in speeds.iter().enumerate() {
+        csv.push_str(&format!("{t},{v}\n"));
+    }
+    Cycle::parse_csv("urban", &csv).expect("the urban trace parses")
+}
+
+/// The generated cycles, then every built-in one (`hevsize cycles`: WLTC 3b and 3a among them).
+fn cycles() -> Vec<Cycle> {
+    let mut all = vec![steady(50.0, 1.0), steady(120.0, 0.4), urban()];
+    for standard in Standard::ALL {
+        all.push(Cycle::load(standard.name()).expect("a built-in cycle"));
+    }
+    all
+}
+
+/// Whether the cycle stops more than at its ends: braking energy to recover, standstill to
+/// save. On the steady cycles and the HWFET (one stop, at the end) the hybrid carries its pack
+/// and spins its EM's no-load losses for little to recover, and burns more than the
+/// conventional vehicle (0.8-11 %, the note of issue 11); only their balance is asserted.
+fn has_stops(cycle: &Cycle) -> bool {
+    let speeds = &cycle.speed_m_s;
+    let interior = &speeds[1..speeds.len() - 1];
+    interior
+        .windows(2)
+        .filter(|w| w[0] > 0.0 && w[1] == 0.0)
+        .count()
+        > 1
+}
+
+fn check(stem: &str, soc: f64) {
+    let v = shipped(stem);
+    let mass = v.drive.battery.mass_kg();
+    for cycle in cycles() {
+        let demand = Demand::new(&v, &cycle, mass);
+        let tuned = charge_sustaining_run(&v, &cycle, &demand, soc, false)
+            .unwrap_or_else(|e| panic!("{stem} on {}: {e}", cycle.name));
+        let cs = CsCheck::of_run(&tuned.run, &demand, &cycle);
+        assert!(cs.balanced, "{stem} on {}: {cs:?}", cycle.name);
+        assert!(cs.break_off, "{stem} on {}: {cs:?}", cycle.name);
+        // The conventional vehicle: the engine alone, without the pack's mass (`simulate --ems
+        // ice-only`).
+        let conventional = Demand::new(&v, &cycle, 0.0);
+        let ice = simulate(
+            &v,
+            &conventional,
+            cycle.phases.len(),
+            Manager::IceOnly,
+            Start::new(soc, hevsize::ems::equivalence::Level::Mid),
+            Options::default(),
+        )
+        .expect("the engine alone follows the cycle");
+        if !has_stops(&cycle) {
+            continue;
+        }
+        assert!(
+            tuned.run.totals.fuel_g <= ice.totals.fuel_g,
+            "{stem} on {}: {:.1} g against {:.1} g for the engine alone",
+            cycle.name,
+            tuned.run.totals.fuel_g,
+            ice.totals.fuel_g
+        );
+    }
+}
+
+#[test]
+fn the_mild_hybrid_sustains_charge_on_every_cycle() {
+    let v = shipped("p2_mhev");
+    check("p2_mhev", v.drive.soc_initial);
+}
+
+#[test]
+fn the_plug_in_sustains_charge_on_every_cycle_from_its_sustaining_level() {
+    check("p2_phev", 0.25);
+}
