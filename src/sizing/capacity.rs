@@ -380,24 +380,22 @@ pub fn size_for_target(
     };
     let mut iterations = vec![iteration(&first)];
     if (first.co2_weighted_g_km - target_g_km).abs() <= 1.0 {
-        return Ok(TargetSizing {
+        return verify_pack(
+            tests,
+            uf,
+            tentative_kwh,
+            target_g_km,
+            max_kwh,
             estimate,
             iterations,
-            test: tests.test(tentative_kwh, uf)?,
-            row: first,
-        });
+        );
     }
     let mut e = e_tar;
     for _ in 0..MAX_ITERATIONS {
         let row = tests.row(e, uf)?;
         iterations.push(iteration(&row));
         if (row.co2_weighted_g_km - target_g_km).abs() <= 1.0 {
-            return Ok(TargetSizing {
-                estimate,
-                iterations,
-                test: tests.test(e, uf)?,
-                row,
-            });
+            return verify_pack(tests, uf, e, target_g_km, max_kwh, estimate, iterations);
         }
         if e >= max_kwh && row.co2_weighted_g_km > target_g_km {
             return Err(unreachable(row.co2_weighted_g_km));
@@ -411,6 +409,57 @@ pub fn size_for_target(
         last_kwh: last.capacity_kwh,
         last_g_km: last.co2_weighted_g_km,
     })
+}
+
+/// The capacity of the pack of whole parallel strings of `base`'s cells that holds at least
+/// `capacity_kwh` at `base`'s pack voltage (as [`crate::sizing::pack::design_pack`] builds it).
+pub fn whole_strings_kwh(base: &Battery, capacity_kwh: f64) -> f64 {
+    let strings = battery_for_capacity(base, capacity_kwh).cells_in_parallel;
+    let whole = (strings - 1e-9).ceil().max(1.0);
+    base.with_parallel(whole).nominal_energy_wh() / 1e3
+}
+
+/// The pack for a capacity that meets the target within 1 g/km: the whole-string pack that holds
+/// `capacity_kwh`, run through the test itself, with strings added while its weighted CO2 is
+/// above the target (the pack must meet it), never above `max_kwh`. Its run is the last
+/// iteration, and its row and test are the sizing's: the summary reports the pack it designs.
+fn verify_pack(
+    tests: &mut Tests,
+    uf: &UtilityFactor,
+    capacity_kwh: f64,
+    target_g_km: f64,
+    max_kwh: f64,
+    estimate: Estimate,
+    mut iterations: Vec<Iteration>,
+) -> Result<TargetSizing, TargetError> {
+    let base = tests.vehicle.drive.battery.clone();
+    let string_kwh = base.with_parallel(1.0).nominal_energy_wh() / 1e3;
+    let mut e = whole_strings_kwh(&base, capacity_kwh);
+    loop {
+        let row = tests.row(e, uf)?;
+        iterations.push(Iteration {
+            capacity_kwh: row.capacity_kwh,
+            co2_weighted_g_km: row.co2_weighted_g_km,
+            r_cda_km: row.r_cda_km,
+            utility_factor_r_cda: row.utility_factor_r_cda,
+        });
+        if row.co2_weighted_g_km <= target_g_km {
+            return Ok(TargetSizing {
+                estimate,
+                iterations,
+                test: tests.test(e, uf)?,
+                row,
+            });
+        }
+        if e + string_kwh > max_kwh || iterations.len() > 2 * MAX_ITERATIONS {
+            return Err(TargetError::Unreachable {
+                target_g_km,
+                max_kwh,
+                best_g_km: row.co2_weighted_g_km,
+            });
+        }
+        e = whole_strings_kwh(&base, e + string_kwh);
+    }
 }
 
 /// A straight line fitted by least squares, with its coefficient of determination.

@@ -186,11 +186,20 @@ fn sweep_rows_follow_table_4_trends() {
 #[test]
 fn target_sizing_is_verified_and_the_cs_cycle_is_balanced() {
     let s = &shipped().1;
-    assert!((num(get(s, "wltp.co2_weighted_g_km")) - 48.0).abs() <= 1.0);
+    // The designed pack meets the target (issue 11, item 5), and its run is the last iteration;
+    // the capacity eq. 5 converged on was within 1 g/km before whole strings rounded it up.
+    let co2 = num(get(s, "wltp.co2_weighted_g_km"));
+    assert!(co2 <= 48.0, "{co2} g/km");
     let iterations = s["iterations"].as_array().unwrap();
     assert!(!iterations.is_empty());
     let last = iterations.last().unwrap();
-    assert!((num(&last["co2_weighted_g_km"]) - 48.0).abs() <= 1.0);
+    assert_eq!(num(&last["co2_weighted_g_km"]), co2);
+    assert_eq!(num(&last["capacity_kwh"]), num(get(s, "pack.energy_kwh")));
+    assert!(
+        iterations
+            .iter()
+            .any(|i| (num(&i["co2_weighted_g_km"]) - 48.0).abs() <= 1.0)
+    );
     assert_eq!(get(s, "wltp.confirmation.break_off").as_bool(), Some(true));
     assert_eq!(get(s, "wltp.confirmation.balanced").as_bool(), Some(true));
     let s_mid = num(get(s, "wltp.s_mid"));

@@ -194,7 +194,8 @@ fn capacity_on_the_hwfet_weighs_its_one_phase_cycles() {
         );
         sum += u;
     }
-    assert!((num(&s["wltp"]["co2_weighted_g_km"]) - 60.0).abs() <= 1.0);
+    // The designed pack meets the target (issue 11, item 5).
+    assert!(num(&s["wltp"]["co2_weighted_g_km"]) <= 60.0);
 }
 
 #[test]

@@ -12,6 +12,7 @@ mod misses;
 mod no_silent_nonsense;
 #[cfg(target_os = "linux")]
 mod out_dir;
+mod pack_verification;
 mod power;
 mod properties;
 mod road_load;

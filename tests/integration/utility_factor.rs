@@ -114,7 +114,8 @@ fn one_run_compares_curves_as_separate_runs_would() {
             num(&by[k]["co2_weighted_g_km"]),
             num(&one["wltp"]["co2_weighted_g_km"])
         );
-        assert!((num(&by[k]["co2_weighted_g_km"]) - 48.0).abs() <= 1.0);
+        // The designed pack meets the target (issue 11, item 5).
+        assert!(num(&by[k]["co2_weighted_g_km"]) <= 48.0);
         let co2: Vec<f64> = one["sweep"]
             .as_array()
             .unwrap()

@@ -272,7 +272,7 @@ pub(super) fn target_and_table_5(r: &Runs, out: &mut String) {
             f(kwh, 2),
             pct(kwh, 25.0),
             format!(
-                "eq. 4-5 from the 25 kWh run ({} kWh), verified and iterated; {higher}",
+                "eq. 4-5 from the 25 kWh run ({} kWh), verified and iterated, then rounded up to whole parallel strings and verified on that pack; {higher}",
                 f(n(c, "estimate.capacity_target_kwh"), 2)
             ),
         ),
@@ -281,7 +281,7 @@ pub(super) fn target_and_table_5(r: &Runs, out: &mut String) {
             "48".into(),
             f(n(c, "wltp.co2_weighted_g_km"), 1),
             pct(n(c, "wltp.co2_weighted_g_km"), 48.0),
-            "the verification run".into(),
+            "the designed pack's verification run: at or under the target".into(),
         ),
         (
             "cells",
@@ -292,7 +292,7 @@ pub(super) fn target_and_table_5(r: &Runs, out: &mut String) {
                 n(c, "pack.cells_in_parallel")
             ),
             String::new(),
-            "whole strings for the sized capacity".into(),
+            "whole strings, the pack verified".into(),
         ),
         (
             "pack voltage, V",
