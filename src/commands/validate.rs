@@ -83,6 +83,15 @@ struct BatteryOut {
 struct EcmsOut {
     torque_grid_points: usize,
     s_policy: PolicyOut,
+    /// The PI gains every charge-sustaining run uses (the adaptive policy), if the spec gives them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    adaptive_gains: Option<GainsOut>,
+}
+
+#[derive(Debug, Serialize)]
+struct GainsOut {
+    kp: f64,
+    ki_per_s: f64,
 }
 
 /// The s policy as data: its kind and its numbers.
@@ -101,6 +110,14 @@ enum PolicyOut {
         soc_max_1: f64,
         soc_max_2: f64,
     },
+    Adaptive {
+        s0: f64,
+        kp: f64,
+        ki_per_s: f64,
+        soc_ref: f64,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        deplete_s: Option<f64>,
+    },
 }
 
 impl PolicyOut {
@@ -115,6 +132,13 @@ impl PolicyOut {
                 soc_min_2: h.soc_min_2,
                 soc_max_1: h.soc_max_1,
                 soc_max_2: h.soc_max_2,
+            },
+            SPolicy::Adaptive(a) => PolicyOut::Adaptive {
+                s0: a.s0,
+                kp: a.gains.kp,
+                ki_per_s: a.gains.ki_per_s,
+                soc_ref: a.soc_ref,
+                deplete_s: a.deplete_s,
             },
         }
     }
@@ -134,6 +158,20 @@ impl PolicyOut {
             } => format!(
                 "SoC hysteresis (paper Figure 8): s_low {s_low} above SoC {soc_max_1} (back from s_mid above {soc_max_2}), s_mid {s_mid}, s_high {s_high} below {soc_min_1} (back to s_mid above {soc_min_2})"
             ),
+            PolicyOut::Adaptive {
+                s0,
+                kp,
+                ki_per_s,
+                soc_ref,
+                deplete_s,
+            } => {
+                let deplete = deplete_s.map_or(String::new(), |s| {
+                    format!(", s {s} above the reference to deplete")
+                });
+                format!(
+                    "adaptive (PI on the SoC error): s = {s0} + {kp} (SoC_ref - SoC) + {ki_per_s}/s times its integral, SoC_ref {soc_ref}{deplete}"
+                )
+            }
         }
     }
 }
@@ -190,6 +228,10 @@ fn understood(args: &ValidateArgs, v: &Vehicle, cycle: Option<&Cycle>) -> Unders
         ecms: EcmsOut {
             torque_grid_points: v.drive.ecms.torque_grid_points,
             s_policy: PolicyOut::of(&v.drive.ecms.policy),
+            adaptive_gains: v.drive.ecms.adaptive_gains.map(|g| GainsOut {
+                kp: g.kp,
+                ki_per_s: g.ki_per_s,
+            }),
         },
         cycle: cycle.map(CycleInfo::of),
     }
@@ -274,6 +316,13 @@ fn print_text(u: &Understood) {
         u.ecms.torque_grid_points,
         u.ecms.s_policy.describe()
     );
+    if let Some(g) = &u.ecms.adaptive_gains {
+        outln!(
+            "             charge-sustaining runs: adaptive, kp {} per unit SoC, ki {} per unit SoC and second",
+            g.kp,
+            g.ki_per_s
+        );
+    }
     if let Some(c) = &u.cycle {
         let phases: Vec<&str> = c.phases.iter().map(|p| p.name.as_str()).collect();
         outln!(

@@ -7,7 +7,7 @@ use crate::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
 use crate::sizing::capacity::{MAX_CAPACITY_KWH, MIN_CAPACITY_KWH, evaluate_capacity};
 use crate::sizing::power::{braking_energy_j, braking_points};
 use crate::vehicle::Vehicle;
-use crate::wltp::charge_sustaining::{balance_fraction, tune_s};
+use crate::wltp::tuner::charge_sustaining_run;
 use crate::wltp::utility_factor::UtilityFactor;
 
 /// The evaluation of a plan. A new one (a DP energy manager) is a new variant here with its
@@ -238,10 +238,7 @@ fn ecms_run(
         demand,
         phases,
         Manager::Ecms(policy),
-        Start {
-            soc,
-            level: policy.initial_level(soc),
-        },
+        Start::new(soc, policy.initial_level(soc)),
         Options::default(),
     )
 }
@@ -264,23 +261,17 @@ fn power(vehicle: &Vehicle, cycle: &Cycle) -> Result<Vec<f64>, String> {
         &ice_demand,
         cycle.phases.len(),
         Manager::IceOnly,
-        Start {
-            soc,
-            level: vehicle.drive.ecms.policy.initial_level(soc),
-        },
+        Start::new(soc, vehicle.drive.ecms.policy.initial_level(soc)),
         Options::default(),
     )
     .map_err(|e| format!("ICE-only: {e}"))?;
     let (ice_fuel, _) = fuel_and_co2(vehicle, &ice);
     let demand = Demand::new(vehicle, cycle, vehicle.drive.battery.mass_kg());
-    let ecms = &vehicle.drive.ecms;
-    let tuned = tune_s(
-        |s| ecms_run(vehicle, &demand, cycle.phases.len(), SPolicy::Constant(s)),
-        ecms.s_search_min,
-        ecms.s_search_max,
-        balance_fraction(cycle),
-    )
-    .map_err(|e| e.to_string())?;
+    // As `power` validates: a charge-sustaining run from the middle of the SoC window.
+    let battery = &vehicle.drive.battery;
+    let mid_soc = 0.5 * (battery.soc_min + battery.soc_max);
+    let tuned = charge_sustaining_run(vehicle, cycle, &demand, mid_soc, false)
+        .map_err(|e| e.to_string())?;
     let run = &tuned.run;
     let (fuel, co2) = fuel_and_co2(vehicle, run);
     let braking_j = braking_energy_j(&braking_points(&demand));

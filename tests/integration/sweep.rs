@@ -189,10 +189,7 @@ fn a_row_holds_what_the_library_computes_for_its_edited_spec() {
         &demand,
         cycle.phases.len(),
         Manager::Ecms(policy),
-        Start {
-            soc,
-            level: policy.initial_level(soc),
-        },
+        Start::new(soc, policy.initial_level(soc)),
         Options::default(),
     )
     .unwrap();

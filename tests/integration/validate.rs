@@ -60,7 +60,14 @@ fn the_text_holds_no_debug_output_and_no_fractional_pack() {
         "{phev}"
     );
     let mhev = validate("p2_mhev", &[]);
-    assert!(mhev.contains("constant s = "), "{mhev}");
+    assert!(
+        mhev.contains("adaptive (PI on the SoC error): s = "),
+        "{mhev}"
+    );
+    assert!(
+        mhev.contains("charge-sustaining runs: adaptive, kp 5"),
+        "{mhev}"
+    );
 }
 
 #[test]
@@ -77,6 +84,7 @@ fn json_gives_the_same_as_data() {
     assert!((km - 23.2663).abs() < 5e-5, "{km}");
     assert_eq!(json["cycle"]["phases"].as_array().unwrap().len(), 4);
     let mhev: serde_json::Value = serde_json::from_str(&validate("p2_mhev", &["--json"])).unwrap();
-    assert_eq!(mhev["ecms"]["s_policy"]["kind"], "constant");
+    assert_eq!(mhev["ecms"]["s_policy"]["kind"], "adaptive");
+    assert_eq!(mhev["ecms"]["adaptive_gains"]["kp"], 5.0);
     assert!(mhev.get("cycle").is_none());
 }
