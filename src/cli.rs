@@ -67,6 +67,10 @@ pub enum EmsChoice {
     IceOnly,
     /// The hybrid under ECMS (paper eq. 8-10) with the spec's s policy.
     Ecms,
+    /// The least fuel of a charge-sustaining run (dynamic programming over the SoC, ending at
+    /// the start SoC), replayed through the plant; the tuned charge-sustaining ECMS runs beside
+    /// it for the gap.
+    Dp,
 }
 
 #[derive(Debug, Args)]
@@ -94,6 +98,10 @@ pub struct SimulateArgs {
     /// Count the steps the powertrain cannot meet instead of stopping at the first (exit 3).
     #[arg(long)]
     pub allow_misses: bool,
+    /// SoC grid points of the DP over the battery's window, 3 to 100001 (--ems dp only)
+    /// [default: 401].
+    #[arg(long, value_name = "N")]
+    pub soc_points: Option<usize>,
 }
 
 #[derive(Debug, Args)]

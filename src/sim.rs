@@ -17,12 +17,15 @@ use crate::vehicle::Vehicle;
 
 /// Which controller runs the powertrain.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Manager {
+pub enum Manager<'a> {
     /// The conventional vehicle: no EM, the engine always runs (idling at standstill), the
     /// auxiliaries on the alternator.
     IceOnly,
     /// The P2 hybrid under ECMS with an `s` policy.
     Ecms(SPolicy),
+    /// The P2 hybrid on given splits, one per step (a policy found offline, e.g. by
+    /// [`crate::ems::dp`]), through the same plant step as the ECMS's.
+    Replay(&'a [Split]),
 }
 
 /// Where a run starts.
@@ -202,7 +205,7 @@ pub fn simulate(
     vehicle: &Vehicle,
     demand: &Demand,
     phases: usize,
-    manager: Manager,
+    manager: Manager<'_>,
     start: Start,
     options: Options,
 ) -> Result<Run, TraceMiss> {
@@ -223,9 +226,15 @@ pub fn simulate(
         settings: &drive.ecms,
         auxiliary_power_w: vehicle.auxiliary.battery_power_w(),
     };
-    for step in &demand.steps {
+    for (index, step) in demand.steps.iter().enumerate() {
         let (outcome, s) = match manager {
             Manager::IceOnly => (ice_only_step(vehicle, step, options)?, f64::NAN),
+            Manager::Replay(splits) => {
+                let split = *splits
+                    .get(index)
+                    .ok_or_else(|| miss(step, 0.0, "no split given for this step"))?;
+                (hybrid_step(vehicle, step, soc, split)?, f64::NAN)
+            }
             Manager::Ecms(policy) => {
                 let (next, s) = policy.step(level, soc);
                 level = next;

@@ -1,6 +1,7 @@
 //! Energy managers: per-step controllers that split the shaft torque demand between the engine,
 //! the electric machine and the friction brakes. They know nothing of the simulation loop.
 
+pub mod dp;
 pub mod ecms;
 pub mod equivalence;
 

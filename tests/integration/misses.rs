@@ -15,10 +15,10 @@ fn mild_hybrid() -> Vehicle {
 }
 
 /// Runs `cycle` with misses allowed, under ECMS at s = 2.5 or ICE-only, keeping the trace.
-fn run(v: &Vehicle, cycle: &Cycle, manager: Manager) -> (Run, Demand) {
+fn run(v: &Vehicle, cycle: &Cycle, manager: Manager<'_>) -> (Run, Demand) {
     let battery_mass_kg = match manager {
         Manager::IceOnly => 0.0,
-        Manager::Ecms(_) => v.drive.battery.mass_kg(),
+        Manager::Ecms(_) | Manager::Replay(_) => v.drive.battery.mass_kg(),
     };
     let demand = Demand::new(v, cycle, battery_mass_kg);
     let soc = v.drive.soc_initial;

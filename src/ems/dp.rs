@@ -1,0 +1,335 @@
+//! Dynamic programming over the SoC: the least fuel a charge-sustaining run of a cycle can
+//! burn, the reference that rates every causal strategy (the ECMS of eq. 8-10).
+//!
+//! The plant, the gears and the converter states are the ECMS's (they are in the
+//! [`Demand`]); the DP chooses only the torque split of each step, among the ECMS's own
+//! candidates ([`candidates`]: the EM torque grid of `ecms.torque_grid_points` across the
+//! envelope with the engine giving the rest, the EM alone with K0 open, regeneration from the
+//! strongest to none, idle charging at the SoC floor), under the same limits (engine full
+//! load, EM envelope, battery eq. 7 and its V^2 / 4R, C-rates, SoC window of eq. 10).
+//!
+//! - State: the SoC on a uniform grid of `soc_points` over a band of the battery's window
+//!   about the start SoC, `band_wh` of energy either side (clamped to `[soc_min, soc_max]`).
+//!   The cost-to-go between grid points is interpolated linearly. Why a band: a charge-
+//!   sustaining run swings its SoC by a few hundred Wh, so on a plug-in's 20 kWh window a grid
+//!   over the whole window would need thousands of points before a step's SoC change (a few Wh)
+//!   is resolved, while the band gives the same resolution with a tenth of them. The band is
+//!   no assumption: where the optimal trajectory comes within two grid spacings of an edge of
+//!   the band that is not the window's, the band is doubled and the DP solved again, so the
+//!   policy returned is one the band does not constrain.
+//! - Stage cost: the fuel of the step. The battery current of eq. 7 depends on the SoC through
+//!   the open-circuit voltage of eq. 6: it is computed exactly at every grid point (the fuel
+//!   and terminal power of each candidate are tabled once per step, the square root of eq. 7
+//!   per grid point), so the SoC each candidate leads to is exact; only the cost-to-go there is
+//!   interpolated.
+//! - Terminal condition: the run must end at or above a target SoC (the start SoC for a
+//!   charge-sustaining run). It is imposed by a one-sided linear terminal penalty,
+//!   `lambda max(0, target - SoC_N)`, with `lambda` far above the fuel a unit of SoC can be
+//!   worth (the pack's energy as fuel at 5 % efficiency): an exact penalty, so the optimum meets
+//!   the target wherever it can. Why this method: the cost-to-go stays finite over the whole
+//!   grid, so no interpolation ever mixes a finite value with an infinite one (the artefact
+//!   Sundström's boundary-line method exists to cure, here without its extra pass); and the
+//!   penalty is evaluated exactly, not interpolated, on the last step. Only SoCs from which no
+//!   candidate is allowed at all (at the window's edges) have an infinite cost-to-go.
+//! - Forward pass: from the start SoC, each step takes the candidate of least fuel plus
+//!   interpolated cost-to-go at the SoC it actually reaches (ties: the first candidate), so the
+//!   policy follows the plant's SoC rather than the grid's. The splits found are what
+//!   [`crate::sim::Manager::Replay`] runs through the plant; the replay meets the same SoCs,
+//!   and its fuel is the fuel reported. [`Solution::predicted_fuel_g`] is the backward pass's
+//!   own estimate, which differs by the interpolation.
+//!
+//! Deterministic: each grid point's cost-to-go is computed on its own (in parallel over the
+//! grid with rayon), so the result is the same whatever the thread count.
+
+pub mod candidates;
+
+use rayon::prelude::*;
+
+use self::candidates::{Candidate, StepCandidates, step_candidates};
+use super::Split;
+use crate::demand::Demand;
+use crate::powertrain::battery::Battery;
+use crate::vehicle::Vehicle;
+
+/// The efficiency at which the terminal penalty prices a unit of SoC: far below any the
+/// powertrain reaches, so the penalty is exact (see the module docs).
+const PENALTY_EFFICIENCY: f64 = 0.05;
+
+/// The default half-width of the SoC band, Wh: above the swing of the shipped vehicles'
+/// charge-sustaining runs on the built-in cycles (at most 450 Wh, measured), and doubled where a
+/// run needs more.
+pub const DEFAULT_BAND_WH: f64 = 1000.0;
+
+/// The fewest SoC grid points (the window's ends and one between).
+pub const MIN_SOC_POINTS: usize = 3;
+
+/// How the DP is set up.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DpSettings {
+    /// SoC grid points over the band, ends included.
+    pub soc_points: usize,
+    /// The band's half-width as battery energy at nominal voltage, Wh (see the module docs).
+    pub band_wh: f64,
+    /// The least SoC the run may end at (the start SoC for charge sustaining).
+    pub end_soc_min: f64,
+}
+
+/// The optimal policy for one run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution {
+    /// One split per step of the demand, for [`crate::sim::Manager::Replay`].
+    pub splits: Vec<Split>,
+    /// The fuel the forward pass's splits burn, g (what the replay burns).
+    pub fuel_g: f64,
+    /// The SoC the forward pass ends at (what the replay ends at): at or above the target
+    /// wherever a policy reaches it, which the caller checks against its criterion.
+    pub end_soc: f64,
+    /// The backward pass's cost-to-go at the start SoC, g: the DP's own estimate of the fuel,
+    /// which differs from `fuel_g` by the interpolation of the cost-to-go on the grid.
+    pub predicted_fuel_g: f64,
+    /// The SoC band the grid spanned, and its spacing.
+    pub band: (f64, f64),
+    pub soc_spacing: f64,
+    /// The least and the greatest SoC of the trajectory.
+    pub soc_range: (f64, f64),
+    /// How many times the band was doubled.
+    pub widenings: usize,
+}
+
+/// Why there is no policy.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DpError {
+    #[error("the DP needs at least {MIN_SOC_POINTS} SoC grid points, got {0}")]
+    Grid(usize),
+    #[error("the DP's SoC band must be a positive energy, got {0} Wh")]
+    Band(f64),
+    #[error("the end SoC {0} is outside the battery's SoC window")]
+    Target(f64),
+    #[error(
+        "no torque split is allowed at t = {time_s} s from SoC {soc:.4}: the powertrain cannot follow the cycle within the battery's limits and SoC window"
+    )]
+    NoCandidate { time_s: f64, soc: f64 },
+}
+
+/// The SoC grid.
+#[derive(Debug, Clone, Copy)]
+struct Grid {
+    soc_min: f64,
+    soc_max: f64,
+    spacing: f64,
+    points: usize,
+    node: f64,
+    node_index: usize,
+}
+
+impl Grid {
+    /// A grid inside `[lo, hi]` with `node` on one of its points (the terminal penalty's kink
+    /// on a node, where linear interpolation represents it exactly): the spacing of `points`
+    /// over the band, the band's ends moved in to the nearest nodes.
+    fn through(lo: f64, hi: f64, node: f64, points: usize) -> Self {
+        let spacing = (hi - lo) / (points - 1) as f64;
+        let below = ((node - lo) / spacing).floor();
+        let above = ((hi - node) / spacing).floor();
+        Self {
+            soc_min: node - below * spacing,
+            soc_max: node + above * spacing,
+            spacing,
+            points: (below + above) as usize + 1,
+            node,
+            node_index: below as usize,
+        }
+    }
+
+    fn bounds(&self) -> (f64, f64) {
+        (self.soc_min, self.soc_max)
+    }
+
+    fn soc(&self, i: usize) -> f64 {
+        if i == self.node_index {
+            // The node itself, not a rounded sum.
+            self.node
+        } else {
+            self.soc_min + self.spacing * i as f64
+        }
+    }
+
+    /// The cost-to-go `j` (one value per grid point) at a SoC in the window, linearly
+    /// interpolated; infinite next to a point from which nothing is allowed.
+    #[inline]
+    fn interpolate(&self, j: &[f64], soc: f64) -> f64 {
+        let x = (soc - self.soc_min) / self.spacing;
+        let k = (x.floor().max(0.0) as usize).min(self.points - 2);
+        let t = x - k as f64;
+        let (a, b) = (j[k], j[k + 1]);
+        if a.is_finite() && b.is_finite() {
+            a + t * (b - a)
+        } else if t <= 0.0 {
+            a
+        } else if t >= 1.0 {
+            b
+        } else {
+            f64::INFINITY
+        }
+    }
+}
+
+/// The backward pass's view of one step.
+struct Stage<'a> {
+    battery: &'a Battery,
+    candidates: &'a StepCandidates,
+    duration_s: f64,
+    bounds: (f64, f64),
+}
+
+impl Stage<'_> {
+    /// The candidate of least fuel plus cost-to-go from `soc`, with that cost: the primary
+    /// candidates, or the fallbacks where none of those is allowed.
+    #[inline]
+    fn best(&self, soc: f64, ocv_v: f64, cost_to_go: impl Fn(f64) -> f64) -> Option<(f64, usize)> {
+        let tier = |offset: usize, cands: &[Candidate]| {
+            let mut best: Option<(f64, usize)> = None;
+            for (k, c) in cands.iter().enumerate() {
+                if let Some(next) =
+                    c.next_soc(self.battery, ocv_v, soc, self.duration_s, self.bounds)
+                {
+                    let cost = c.fuel_g + cost_to_go(next);
+                    if cost.is_finite() && best.is_none_or(|(b, _)| cost < b) {
+                        best = Some((cost, offset + k));
+                    }
+                }
+            }
+            best
+        };
+        tier(0, self.candidates.primary())
+            .or_else(|| tier(self.candidates.primary, self.candidates.fallbacks()))
+    }
+}
+
+/// The least-fuel policy of `demand` from `start_soc` (see the module docs).
+pub fn solve(
+    vehicle: &Vehicle,
+    demand: &Demand,
+    start_soc: f64,
+    settings: DpSettings,
+) -> Result<Solution, DpError> {
+    let battery = &vehicle.drive.battery;
+    if settings.soc_points < MIN_SOC_POINTS {
+        return Err(DpError::Grid(settings.soc_points));
+    }
+    if !(settings.band_wh > 0.0 && settings.band_wh.is_finite()) {
+        return Err(DpError::Band(settings.band_wh));
+    }
+    let target = settings.end_soc_min;
+    if !(battery.soc_min..=battery.soc_max).contains(&target) {
+        return Err(DpError::Target(target));
+    }
+    let tables: Vec<StepCandidates> = demand
+        .steps
+        .iter()
+        .map(|step| step_candidates(vehicle, step))
+        .collect();
+    let mut half_width = settings.band_wh / battery.nominal_energy_wh();
+    let mut widenings = 0;
+    loop {
+        let lo = (start_soc.min(target) - half_width).max(battery.soc_min);
+        let hi = (start_soc.max(target) + half_width).min(battery.soc_max);
+        let grid = Grid::through(lo, hi, target, settings.soc_points);
+        let mut solution = solve_on(vehicle, demand, &tables, start_soc, target, grid)?;
+        let (least, greatest) = solution.soc_range;
+        let margin = 2.0 * grid.spacing;
+        let at_edge = (lo > battery.soc_min && least < lo + margin)
+            || (hi < battery.soc_max && greatest > hi - margin);
+        if !at_edge {
+            solution.widenings = widenings;
+            return Ok(solution);
+        }
+        half_width *= 2.0;
+        widenings += 1;
+    }
+}
+
+/// The DP on one grid.
+fn solve_on(
+    vehicle: &Vehicle,
+    demand: &Demand,
+    tables: &[StepCandidates],
+    start_soc: f64,
+    target: f64,
+    grid: Grid,
+) -> Result<Solution, DpError> {
+    let battery = &vehicle.drive.battery;
+    let points = grid.points;
+    let ocv_v: Vec<f64> = (0..points)
+        .map(|i| battery.open_circuit_voltage_v(grid.soc(i)))
+        .collect();
+    let stages: Vec<Stage> = demand
+        .steps
+        .iter()
+        .zip(tables)
+        .map(|(step, candidates)| Stage {
+            battery,
+            candidates,
+            duration_s: step.duration_s,
+            bounds: grid.bounds(),
+        })
+        .collect();
+    let lambda_g = battery.nominal_energy_wh() * 3600.0
+        / (vehicle.engine.fuel.lower_heating_value_j_kg * 1e-3 * PENALTY_EFFICIENCY);
+    let terminal = |soc: f64| lambda_g * (target - soc).max(0.0);
+
+    // Backward: cost_to_go[k] over the grid for step k onward; the last step's successor is
+    // the terminal penalty, evaluated exactly.
+    let n = stages.len();
+    let mut cost_to_go = vec![vec![0.0; points]; n];
+    for k in (0..n).rev() {
+        let (now, later) = cost_to_go.split_at_mut(k + 1);
+        let next = later.first();
+        let stage = &stages[k];
+        now[k].par_iter_mut().enumerate().for_each(|(i, j)| {
+            let soc = grid.soc(i);
+            let found = match next {
+                Some(next) => stage.best(soc, ocv_v[i], |s| grid.interpolate(next, s)),
+                None => stage.best(soc, ocv_v[i], terminal),
+            };
+            *j = found.map_or(f64::INFINITY, |(cost, _)| cost);
+        });
+    }
+
+    // Forward from the start SoC, at the SoCs the plant meets.
+    let mut soc = start_soc;
+    let mut soc_range = (soc, soc);
+    let mut fuel_g = 0.0;
+    let mut splits = Vec::with_capacity(n);
+    for (k, (stage, step)) in stages.iter().zip(&demand.steps).enumerate() {
+        let ocv = battery.open_circuit_voltage_v(soc);
+        let found = match cost_to_go.get(k + 1) {
+            Some(next) => stage.best(soc, ocv, |s| grid.interpolate(next, s)),
+            None => stage.best(soc, ocv, terminal),
+        };
+        let (_, pick) = found.ok_or(DpError::NoCandidate {
+            time_s: step.time_s,
+            soc,
+        })?;
+        let c = &stage.candidates.candidates[pick];
+        soc = c
+            .next_soc(battery, ocv, soc, stage.duration_s, stage.bounds)
+            .expect("the candidate picked is allowed");
+        soc_range = (soc_range.0.min(soc), soc_range.1.max(soc));
+        fuel_g += c.fuel_g;
+        splits.push(c.split);
+    }
+    let predicted_fuel_g = match cost_to_go.first() {
+        Some(first) => grid.interpolate(first, start_soc),
+        None => 0.0,
+    };
+    Ok(Solution {
+        splits,
+        fuel_g,
+        end_soc: soc,
+        predicted_fuel_g,
+        band: grid.bounds(),
+        soc_spacing: grid.spacing,
+        soc_range,
+        widenings: 0,
+    })
+}

@@ -1,0 +1,294 @@
+//! `--ems dp`, the global optimum of a charge-sustaining run (issue 11, item 1): it finds the
+//! brute-force optimum of a tiny cycle, never burns more than a balanced constant-s ECMS run
+//! ending as low, converges on its SoC grid, and sustains charge on the built-in cycles.
+
+use assert_cmd::Command;
+use hevsize::cycle::Cycle;
+use hevsize::demand::Demand;
+use hevsize::ems::dp::candidates::step_candidates;
+use hevsize::ems::dp::{DEFAULT_BAND_WH, DpSettings, Solution, solve};
+use hevsize::ems::equivalence::SPolicy;
+use hevsize::sim::{Manager, Options, Run, Start, simulate};
+use hevsize::vehicle::Vehicle;
+use hevsize::wltp::charge_sustaining::{CsCheck, balance_fraction, tune_s};
+
+fn load(stem: &str) -> Vehicle {
+    hevsize::spec::load(&crate::shipped_vehicle(stem)).expect("shipped vehicle loads")
+}
+
+/// The charge-sustaining start SoC used for each vehicle: the mild hybrid's spec value (the
+/// middle of its window), the plug-in's sustaining level (soc_max_1 of its hysteresis policy).
+fn start_soc(stem: &str) -> f64 {
+    match stem {
+        "p2_mhev" => 0.55,
+        _ => 0.25,
+    }
+}
+
+fn dp(v: &Vehicle, demand: &Demand, soc: f64, end_soc_min: f64, soc_points: usize) -> Solution {
+    solve(
+        v,
+        demand,
+        soc,
+        DpSettings {
+            soc_points,
+            band_wh: DEFAULT_BAND_WH,
+            end_soc_min,
+        },
+    )
+    .expect("the DP finds a policy")
+}
+
+fn replay(v: &Vehicle, demand: &Demand, cycle: &Cycle, soc: f64, s: &Solution) -> Run {
+    simulate(
+        v,
+        demand,
+        cycle.phases.len(),
+        Manager::Replay(&s.splits),
+        Start {
+            soc,
+            level: hevsize::ems::equivalence::Level::Mid,
+        },
+        Options::default(),
+    )
+    .expect("the replay runs")
+}
+
+/// The least fuel over every sequence of allowed candidates (the primary ones, the fallbacks
+/// only where no primary one is allowed: the DP's and the ECMS's rule) that ends at or above
+/// `target`, by exhaustive search with the exact SoC.
+fn brute_force(v: &Vehicle, demand: &Demand, soc: f64, target: f64) -> Option<f64> {
+    let b = &v.drive.battery;
+    let tables: Vec<_> = demand.steps.iter().map(|s| step_candidates(v, s)).collect();
+    fn walk(
+        v: &Vehicle,
+        demand: &Demand,
+        tables: &[hevsize::ems::dp::candidates::StepCandidates],
+        k: usize,
+        soc: f64,
+        target: f64,
+    ) -> Option<f64> {
+        if k == tables.len() {
+            return (soc >= target).then_some(0.0);
+        }
+        let b = &v.drive.battery;
+        let ocv = b.open_circuit_voltage_v(soc);
+        let dt = demand.steps[k].duration_s;
+        let allowed = |cands: &[hevsize::ems::dp::candidates::Candidate]| -> Vec<(f64, f64)> {
+            cands
+                .iter()
+                .filter_map(|c| {
+                    c.next_soc(b, ocv, soc, dt, (b.soc_min, b.soc_max))
+                        .map(|n| (c.fuel_g, n))
+                })
+                .collect()
+        };
+        let mut moves = allowed(tables[k].primary());
+        if moves.is_empty() {
+            moves = allowed(tables[k].fallbacks());
+        }
+        moves
+            .into_iter()
+            .filter_map(|(fuel, next)| {
+                walk(v, demand, tables, k + 1, next, target).map(|f| f + fuel)
+            })
+            .reduce(f64::min)
+    }
+    let _ = b;
+    walk(v, demand, &tables, 0, soc, target)
+}
+
+#[test]
+fn dp_finds_the_brute_force_optimum_of_a_tiny_cycle() {
+    // Eight steps: a launch, cruising, braking. Three EM torques per step (so at most five
+    // candidates a step, at most 5^8 sequences); the DP's band narrowed to 20 Wh about the
+    // start so its grid resolves the few Wh a step moves.
+    let mut v = load("p2_mhev");
+    v.drive.ecms.torque_grid_points = 3;
+    let cycle = Cycle::parse_csv(
+        "tiny",
+        "time_s,speed_kmh\n0,0\n1,10\n2,22\n3,34\n4,45\n5,50\n6,50\n7,50\n8,35\n",
+    )
+    .unwrap();
+    let demand = Demand::new(&v, &cycle, v.drive.battery.mass_kg());
+    let soc = 0.55;
+    let counts: Vec<usize> = demand
+        .steps
+        .iter()
+        .map(|s| step_candidates(&v, s).candidates.len())
+        .collect();
+    assert!(counts.iter().product::<usize>() >= 100, "{counts:?}");
+    let best = brute_force(&v, &demand, soc, soc)
+        .unwrap_or_else(|| panic!("no sequence sustains charge: {counts:?}"));
+    let solution = solve(
+        &v,
+        &demand,
+        soc,
+        DpSettings {
+            soc_points: 201,
+            band_wh: 20.0,
+            end_soc_min: soc,
+        },
+    )
+    .unwrap();
+    assert!(
+        (solution.fuel_g - best).abs() <= 1e-9 * best,
+        "DP {} g, brute force {best} g",
+        solution.fuel_g
+    );
+    assert!(solution.end_soc >= soc);
+    // And the replay through the plant burns what the DP's forward pass counted.
+    let run = replay(&v, &demand, &cycle, soc, &solution);
+    assert!((run.totals.fuel_g - best).abs() <= 1e-9 * best);
+
+    assert_eq!(run.end.soc, solution.end_soc);
+    // Charge sustaining costs fuel here: without the end condition the optimum burns less.
+    let free = brute_force(&v, &demand, soc, v.drive.battery.soc_min).unwrap();
+    assert!(free < best - 1e-3, "free {free} g, sustaining {best} g");
+}
+
+/// The convergence bound of the DP's fuel on 801 SoC points (see dp_converges_on_its_soc_grid).
+const GRID_TOLERANCE: f64 = 0.002;
+
+#[test]
+fn dp_is_never_above_a_balanced_constant_s_ecms_run() {
+    for stem in ["p2_mhev", "p2_phev"] {
+        let v = load(stem);
+        let cycle = Cycle::wltc_class3b();
+        let demand = Demand::new(&v, &cycle, v.drive.battery.mass_kg());
+        let soc = start_soc(stem);
+        let start = Start {
+            soc,
+            level: hevsize::ems::equivalence::Level::Mid,
+        };
+        let ecms = |s: f64| {
+            simulate(
+                &v,
+                &demand,
+                cycle.phases.len(),
+                Manager::Ecms(SPolicy::Constant(s)),
+                start,
+                Options::default(),
+            )
+        };
+        let (lo, hi) = (v.drive.ecms.s_search_min, v.drive.ecms.s_search_max);
+        let tuned = tune_s(ecms, lo, hi, balance_fraction(&cycle)).unwrap().s;
+        let scan = (0..41).map(|k| lo * (hi / lo).powf(k as f64 / 40.0));
+        let near = (-4..=4).map(|k| tuned * (1.0 + 0.002 * k as f64));
+        let mut balanced = 0;
+        for s in scan.chain(near) {
+            let run = ecms(s).unwrap();
+            if !CsCheck::of_run(&run, &demand, &cycle).balanced {
+                continue;
+            }
+            balanced += 1;
+            // The DP's fuel converges from above as its grid refines (dp_converges_on_its_soc_grid);
+            // on 801 points it is within that test's 0.2 % of the optimum.
+            let solution = dp(&v, &demand, soc, run.end.soc.min(soc), 801);
+            assert!(
+                solution.fuel_g <= run.totals.fuel_g * (1.0 + GRID_TOLERANCE),
+                "{stem}, s = {s}: DP {} g above the ECMS's {} g (ending at {})",
+                solution.fuel_g,
+                run.totals.fuel_g,
+                run.end.soc
+            );
+        }
+        assert!(balanced >= 3, "{stem}: only {balanced} balanced runs");
+    }
+}
+
+#[test]
+fn dp_converges_on_its_soc_grid() {
+    // Fuel between the two finest grids of 51, 101, 201, 401, 801 points: within 0.2 %
+    // (measured: see notes/dp.md), and falling as the grid refines (the interpolation's
+    // pessimism shrinks).
+    for stem in ["p2_mhev", "p2_phev"] {
+        let v = load(stem);
+        let cycle = Cycle::wltc_class3b();
+        let demand = Demand::new(&v, &cycle, v.drive.battery.mass_kg());
+        let soc = start_soc(stem);
+        let coarse = dp(&v, &demand, soc, soc, 101).fuel_g;
+        let fine = dp(&v, &demand, soc, soc, 401).fuel_g;
+        let finest = dp(&v, &demand, soc, soc, 801).fuel_g;
+        let change = (fine - finest).abs() / finest;
+        assert!(
+            change < GRID_TOLERANCE,
+            "{stem}: {fine} g -> {finest} g ({change:.4})"
+        );
+        assert!(
+            finest <= coarse,
+            "{stem}: {coarse} g on 101 points, {finest} g on 801"
+        );
+    }
+}
+
+#[test]
+fn dp_sustains_charge_on_the_wltc_and_other_cycles() {
+    for stem in ["p2_mhev", "p2_phev"] {
+        let v = load(stem);
+        let soc = start_soc(stem);
+        for name in ["wltc_class3b", "udds", "hwfet"] {
+            let cycle = Cycle::load(name).unwrap();
+            let demand = Demand::new(&v, &cycle, v.drive.battery.mass_kg());
+            let solution = dp(&v, &demand, soc, soc, 401);
+            let run = replay(&v, &demand, &cycle, soc, &solution);
+            let check = CsCheck::of_run(&run, &demand, &cycle);
+            assert!(check.balanced, "{stem} on {name}: {check:?}");
+            assert!(
+                run.end.soc >= soc,
+                "{stem} on {name}: ends at {}",
+                run.end.soc
+            );
+            assert_eq!(run.end.soc, solution.end_soc, "{stem} on {name}");
+            // The same fuel, summed by phase in the replay.
+            let fuel_diff = (run.totals.fuel_g - solution.fuel_g).abs();
+            assert!(fuel_diff < 1e-12 * solution.fuel_g, "{stem} on {name}");
+            // The DP's own estimate is within 1 % of what the replay burns.
+            let diff = solution.predicted_fuel_g / solution.fuel_g - 1.0;
+            assert!(diff.abs() < 0.01, "{stem} on {name}: {diff}");
+        }
+    }
+}
+
+#[test]
+fn simulate_ems_dp_writes_the_report_with_the_ecms_gap() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    Command::cargo_bin("hevsize")
+        .unwrap()
+        .args(["simulate", "--ems", "dp", "--soc-init", "0.25", "--vehicle"])
+        .arg(crate::shipped_vehicle("p2_phev"))
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success();
+    let summary: toml::Table = std::fs::read_to_string(out.join("summary.toml"))
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(crate::non_finite_floats(&summary).is_empty());
+    assert_eq!(summary["input"]["ems"].as_str(), Some("dp"));
+    assert_eq!(
+        summary["charge_sustaining"]["balanced"].as_bool(),
+        Some(true)
+    );
+    let d = &summary["dp"];
+    let gap = d["ecms_gap"].as_float().unwrap();
+    let ecms_fuel = d["ecms"]["fuel_g"].as_float().unwrap();
+    let dp_fuel = d["fuel_at_ecms_end_soc_g"].as_float().unwrap();
+    assert!((gap - (ecms_fuel / dp_fuel - 1.0)).abs() < 1e-12);
+    // The reported fuel is the replay's: the cycle totals hold it.
+    let fuel_g = d["fuel_g"].as_float().unwrap();
+    assert!(fuel_g > 1000.0 && fuel_g < 2500.0, "{fuel_g}");
+    assert!(out.join("soc.svg").is_file());
+    assert!(out.join("trace.csv").is_file());
+    // Flags that do not apply are refused.
+    Command::cargo_bin("hevsize")
+        .unwrap()
+        .args(["simulate", "--ems", "dp", "--tune-cs", "--vehicle"])
+        .arg(crate::shipped_vehicle("p2_phev"))
+        .arg("--out")
+        .arg(dir.path().join("other"))
+        .assert()
+        .code(2);
+}
