@@ -16,7 +16,10 @@
 //!   is resolved, while the band gives the same resolution with a tenth of them. The band is
 //!   no assumption: where the optimal trajectory comes within two grid spacings of an edge of
 //!   the band that is not the window's, the band is doubled and the DP solved again, so the
-//!   policy returned is one the band does not constrain.
+//!   policy returned is one the band does not constrain. Two passes: a quarter of the points
+//!   on that band finds the SoC range the trajectory spans; all the points then go on that
+//!   range with a margin (a quarter of the swing and four coarse spacings either side), again
+//!   widened wherever the trajectory reaches an edge.
 //! - Stage cost: the fuel of the step. The battery current of eq. 7 depends on the SoC through
 //!   the open-circuit voltage of eq. 6: it is computed exactly at every grid point (the fuel
 //!   and terminal power of each candidate are tabled once per step, the square root of eq. 7
@@ -30,7 +33,9 @@
 //!   grid, so no interpolation ever mixes a finite value with an infinite one (the artefact
 //!   Sundström's boundary-line method exists to cure, here without its extra pass); and the
 //!   penalty is evaluated exactly, not interpolated, on the last step. Only SoCs from which no
-//!   candidate is allowed at all (at the window's edges) have an infinite cost-to-go.
+//!   candidate is allowed at all (at the window's edges) have an infinite cost-to-go; the
+//!   band's own edges are no limit (the cost-to-go is extrapolated beyond them), so they never
+//!   breed infinite values either.
 //! - Forward pass: from the start SoC, each step takes the candidate of least fuel plus
 //!   interpolated cost-to-go at the SoC it actually reaches (ties: the first candidate), so the
 //!   policy follows the plant's SoC rather than the grid's. The splits found are what
@@ -92,7 +97,7 @@ pub struct Solution {
     pub soc_spacing: f64,
     /// The least and the greatest SoC of the trajectory.
     pub soc_range: (f64, f64),
-    /// How many times the band was doubled.
+    /// How many times a band was doubled, over both passes.
     pub widenings: usize,
 }
 
@@ -154,7 +159,9 @@ impl Grid {
     }
 
     /// The cost-to-go `j` (one value per grid point) at a SoC in the window, linearly
-    /// interpolated; infinite next to a point from which nothing is allowed.
+    /// interpolated, and extrapolated from the end cell beyond the band (a band edge is no
+    /// limit of the plant: the trajectory is kept clear of it, see [`solve`]); infinite next
+    /// to a point from which nothing is allowed.
     #[inline]
     fn interpolate(&self, j: &[f64], soc: f64) -> f64 {
         let x = (soc - self.soc_min) / self.spacing;
@@ -228,23 +235,74 @@ pub fn solve(
         .iter()
         .map(|step| step_candidates(vehicle, step))
         .collect();
-    let mut half_width = settings.band_wh / battery.nominal_energy_wh();
-    let mut widenings = 0;
-    loop {
-        let lo = (start_soc.min(target) - half_width).max(battery.soc_min);
-        let hi = (start_soc.max(target) + half_width).min(battery.soc_max);
-        let grid = Grid::through(lo, hi, target, settings.soc_points);
-        let mut solution = solve_on(vehicle, demand, &tables, start_soc, target, grid)?;
-        let (least, greatest) = solution.soc_range;
-        let margin = 2.0 * grid.spacing;
-        let at_edge = (lo > battery.soc_min && least < lo + margin)
-            || (hi < battery.soc_max && greatest > hi - margin);
-        if !at_edge {
-            solution.widenings = widenings;
-            return Ok(solution);
+    let problem = Problem {
+        vehicle,
+        demand,
+        tables: &tables,
+        start_soc,
+        target,
+    };
+    // Pass 1: a coarse grid on the band about the start, to find where the trajectory goes.
+    let coarse = problem.widening(
+        (start_soc, start_soc),
+        settings.band_wh / battery.nominal_energy_wh(),
+        (settings.soc_points / 4).max(MIN_SOC_POINTS),
+    )?;
+    // Pass 2: the full grid on the band the trajectory spans, with a quarter of its swing and
+    // four coarse spacings either side.
+    let (least, greatest) = coarse.soc_range;
+    let margin = 0.25 * (greatest - least) + 4.0 * coarse.soc_spacing;
+    let mut fine = problem.widening((least, greatest), margin, settings.soc_points)?;
+    fine.widenings += coarse.widenings;
+    Ok(fine)
+}
+
+/// One DP problem, solved on several grids.
+struct Problem<'a> {
+    vehicle: &'a Vehicle,
+    demand: &'a Demand,
+    tables: &'a [StepCandidates],
+    start_soc: f64,
+    target: f64,
+}
+
+impl Problem<'_> {
+    /// The DP on `points` over the band `span` widened by `half_width` either side (with the
+    /// start and target SoCs, clamped to the window), the widening doubled until the
+    /// trajectory stays two grid spacings clear of every band edge that is not the window's.
+    fn widening(
+        &self,
+        span: (f64, f64),
+        mut half_width: f64,
+        points: usize,
+    ) -> Result<Solution, DpError> {
+        let battery = &self.vehicle.drive.battery;
+        let mut widenings = 0;
+        loop {
+            let lo =
+                (span.0.min(self.start_soc).min(self.target) - half_width).max(battery.soc_min);
+            let hi =
+                (span.1.max(self.start_soc).max(self.target) + half_width).min(battery.soc_max);
+            let grid = Grid::through(lo, hi, self.target, points);
+            let mut solution = solve_on(
+                self.vehicle,
+                self.demand,
+                self.tables,
+                self.start_soc,
+                self.target,
+                grid,
+            )?;
+            let (least, greatest) = solution.soc_range;
+            let margin = 2.0 * grid.spacing;
+            let at_edge = (grid.soc_min > battery.soc_min && least < grid.soc_min + margin)
+                || (grid.soc_max < battery.soc_max && greatest > grid.soc_max - margin);
+            if !at_edge {
+                solution.widenings = widenings;
+                return Ok(solution);
+            }
+            half_width *= 2.0;
+            widenings += 1;
         }
-        half_width *= 2.0;
-        widenings += 1;
     }
 }
 
@@ -270,7 +328,7 @@ fn solve_on(
             battery,
             candidates,
             duration_s: step.duration_s,
-            bounds: grid.bounds(),
+            bounds: (battery.soc_min, battery.soc_max),
         })
         .collect();
     let lambda_g = battery.nominal_energy_wh() * 3600.0

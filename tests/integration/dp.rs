@@ -147,8 +147,9 @@ fn dp_finds_the_brute_force_optimum_of_a_tiny_cycle() {
     assert!(free < best - 1e-3, "free {free} g, sustaining {best} g");
 }
 
-/// The convergence bound of the DP's fuel on 801 SoC points (see dp_converges_on_its_soc_grid).
-const GRID_TOLERANCE: f64 = 0.002;
+/// How far the DP's fuel on 801 SoC points may still fall as the grid refines: the change
+/// from 401 to 801 points is below it (dp_converges_on_its_soc_grid).
+const GRID_TOLERANCE: f64 = 0.001;
 
 #[test]
 fn dp_is_never_above_a_balanced_constant_s_ecms_run() {
@@ -182,8 +183,8 @@ fn dp_is_never_above_a_balanced_constant_s_ecms_run() {
                 continue;
             }
             balanced += 1;
-            // The DP's fuel converges from above as its grid refines (dp_converges_on_its_soc_grid);
-            // on 801 points it is within that test's 0.2 % of the optimum.
+            // The DP's fuel is an upper bound of the optimum that falls as its grid refines; on
+            // 801 points it is within the convergence bound of dp_converges_on_its_soc_grid.
             let solution = dp(&v, &demand, soc, run.end.soc.min(soc), 801);
             assert!(
                 solution.fuel_g <= run.totals.fuel_g * (1.0 + GRID_TOLERANCE),
@@ -199,9 +200,9 @@ fn dp_is_never_above_a_balanced_constant_s_ecms_run() {
 
 #[test]
 fn dp_converges_on_its_soc_grid() {
-    // Fuel between the two finest grids of 51, 101, 201, 401, 801 points: within 0.2 %
-    // (measured: see notes/dp.md), and falling as the grid refines (the interpolation's
-    // pessimism shrinks).
+    // Fuel between the two finest grids of 51, 101, 201, 401, 801 points: within 0.1 %
+    // (measured 0.013 % and 0.04 %: see notes/dp.md), and falling as the grid refines (the
+    // interpolation's pessimism shrinks).
     for stem in ["p2_mhev", "p2_phev"] {
         let v = load(stem);
         let cycle = Cycle::wltc_class3b();
