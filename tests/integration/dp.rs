@@ -293,3 +293,46 @@ fn simulate_ems_dp_writes_the_report_with_the_ecms_gap() {
         .assert()
         .code(2);
 }
+
+#[test]
+fn every_ecms_decision_is_a_dp_candidate() {
+    // The DP chooses among the ECMS's own candidates: on the WLTC, at the tuned s and at two
+    // others, every split the ECMS ran is in the DP's table for that step, to the bit.
+    for stem in ["p2_mhev", "p2_phev"] {
+        let v = load(stem);
+        let cycle = Cycle::wltc_class3b();
+        let demand = Demand::new(&v, &cycle, v.drive.battery.mass_kg());
+        let soc = start_soc(stem);
+        for s in [0.6, 1.0, 3.0] {
+            let run = simulate(
+                &v,
+                &demand,
+                cycle.phases.len(),
+                Manager::Ecms(SPolicy::Constant(s)),
+                Start {
+                    soc,
+                    level: hevsize::ems::equivalence::Level::Mid,
+                },
+                Options {
+                    keep_trace: true,
+                    ..Options::default()
+                },
+            )
+            .unwrap();
+            for (step, r) in demand.steps.iter().zip(&run.records) {
+                let table = step_candidates(&v, step);
+                let engine_on = r.engine_speed_rad_s > 0.0;
+                let found = table.candidates.iter().any(|c| {
+                    c.split.engine_on == engine_on
+                        && c.split.engine_torque_nm == r.engine_torque_nm
+                        && c.split.em_torque_nm == r.em_torque_nm
+                });
+                assert!(
+                    found,
+                    "{stem}, s = {s}, t = {} s: the ECMS ran {:?} (engine {} N m, EM {} N m), not a DP candidate",
+                    r.time_s, r.mode, r.engine_torque_nm, r.em_torque_nm
+                );
+            }
+        }
+    }
+}
