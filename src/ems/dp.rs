@@ -60,9 +60,9 @@ use crate::vehicle::Vehicle;
 /// powertrain reaches, so the penalty is exact (see the module docs).
 const PENALTY_EFFICIENCY: f64 = 0.05;
 
-/// The default half-width of the SoC band, Wh: above the swing of the shipped vehicles'
-/// charge-sustaining runs on the built-in cycles (at most 450 Wh, measured), and doubled where a
-/// run needs more.
+/// The default half-width of the first pass's SoC band, Wh: twice the swing of the shipped
+/// vehicles' optimal WLTC runs (PHEV 440 Wh below its start, MHEV 260 Wh, measured), and doubled
+/// where a run needs more.
 pub const DEFAULT_BAND_WH: f64 = 1000.0;
 
 /// The fewest SoC grid points (the window's ends and one between).
