@@ -2,6 +2,7 @@
 //! the electric machine and the friction brakes. They know nothing of the simulation loop.
 
 pub mod adaptive;
+pub mod dp;
 pub mod ecms;
 pub mod equivalence;
 

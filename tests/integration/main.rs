@@ -5,6 +5,7 @@ mod capacity;
 mod cd_cs_ground;
 mod charge_sustaining;
 mod cycles;
+mod dp;
 mod flags;
 mod fuel_map_csv;
 mod golden;
