@@ -17,6 +17,9 @@ pub struct Cli {
     pub command: Command,
 }
 
+/// The cycle of every command unless `--cycle` names another.
+pub const DEFAULT_CYCLE: &str = "wltc_class3b";
+
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Drive a vehicle over a cycle and report the trace and its totals.
@@ -33,6 +36,16 @@ pub enum Command {
     Capacity(CapacityArgs),
     /// List the built-in drive cycles: duration, distance, maximum and mean speed, phases.
     Cycles(CyclesArgs),
+    /// Write a complete, commented starting spec (one of the shipped vehicles, with its fuel map
+    /// beside it) to edit for your own vehicle.
+    Init(InitArgs),
+    /// Sweep a design space from a plan (vehicles, cycles, axes of spec fields, an evaluation):
+    /// one row per point in points.csv, the Pareto front of the plan's objectives in
+    /// summary.toml and pareto_front.svg. Runs whole, or as one shard of a batch job.
+    Sweep(SweepArgs),
+    /// Merge the shards of a sweep into the report the unsharded run writes, byte for byte:
+    /// every shard of one plan exactly once, or an error (exit 2).
+    Merge(MergeArgs),
 }
 
 /// Options every command that writes a report shares.
@@ -46,10 +59,12 @@ pub struct CommonArgs {
     /// and `speed_kmh` or `speed_m_s` columns (and optionally `phase`); samples at most 60 s
     /// apart, speeds at most 400 km/h. The WLTP procedures run on any cycle; the summary notes
     /// one that is not a WLTC.
-    #[arg(long, value_name = "NAME|PATH", default_value = "wltc_class3b")]
+    #[arg(long, value_name = "NAME|PATH", default_value = DEFAULT_CYCLE)]
     pub cycle: String,
     /// Out dir for the report: a new or empty directory, or an earlier hevsize report, which is
-    /// replaced whole [default: hevsize-out/<vehicle stem>/<command>/].
+    /// replaced whole [default: hevsize-out/<vehicle stem>/<command>/, `simulate-ecms` or
+    /// `simulate-ice-only` for simulate, with `-<cycle>` added for a cycle other than the
+    /// default].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Print the summary as JSON on stdout instead of the text summary; on an error, a JSON
@@ -67,6 +82,10 @@ pub enum EmsChoice {
     IceOnly,
     /// The hybrid under ECMS (paper eq. 8-10) with the spec's s policy.
     Ecms,
+    /// The least fuel of a charge-sustaining run (dynamic programming over the SoC, ending at
+    /// the start SoC), replayed through the plant; the tuned charge-sustaining ECMS runs beside
+    /// it for the gap.
+    Dp,
 }
 
 #[derive(Debug, Args)]
@@ -84,8 +103,10 @@ pub struct SimulateArgs {
         allow_negative_numbers = true
     )]
     pub s: Option<f64>,
-    /// Tune s (S_mid for the hysteresis policy) so the cycle ends at its starting SoC within the
-    /// WLTP balance criterion (ECMS only).
+    /// Tune s so the cycle ends at its starting SoC within the WLTP balance criterion (ECMS
+    /// only): the adaptive policy's s0 around the starting SoC when the spec gives
+    /// `[ecms.adaptive]`, else the constant s or S_mid. The default for a spec whose policy is
+    /// not the hysteresis one, unless `--s` fixes s.
     #[arg(long)]
     pub tune_cs: bool,
     /// Starting SoC, in the battery's SoC window [default: the spec's soc_initial].
@@ -94,6 +115,10 @@ pub struct SimulateArgs {
     /// Count the steps the powertrain cannot meet instead of stopping at the first (exit 3).
     #[arg(long)]
     pub allow_misses: bool,
+    /// SoC grid points of the DP over the battery's window, 3 to 100001 (--ems dp only)
+    /// [default: 401].
+    #[arg(long, value_name = "N")]
+    pub soc_points: Option<usize>,
 }
 
 #[derive(Debug, Args)]
@@ -104,6 +129,9 @@ pub struct ValidateArgs {
     /// Also check a drive cycle (a built-in name or a CSV file) and print its figures.
     #[arg(long, value_name = "NAME|PATH")]
     pub cycle: Option<String>,
+    /// Print what was understood as JSON on stdout instead of the text.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Debug, Args)]
@@ -240,4 +268,63 @@ pub struct CyclesArgs {
     /// Print the list as JSON on stdout.
     #[arg(long)]
     pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// The sweep plan (TOML); the vehicle and cycle paths in it are relative to its directory.
+    #[arg(long, value_name = "FILE")]
+    pub plan: PathBuf,
+    /// Run shard K of N only: the points at positions i with i mod N = K in the plan's point
+    /// list sorted by id (stable across machines and reruns). The shard's report goes to
+    /// <out>/part-K-of-N/ (a rerun replaces it); `hevsize merge` joins the parts.
+    #[arg(long, value_name = "K/N", conflicts_with = "shards")]
+    pub shard: Option<String>,
+    /// Run one shard of N, K taken from SLURM_ARRAY_TASK_ID (a Slurm job array, --array=0-(N-1))
+    /// or JOB_COMPLETION_INDEX (a Kubernetes Indexed Job).
+    #[arg(long, value_name = "N")]
+    pub shards: Option<usize>,
+    /// Out dir: the report [default: hevsize-out/<plan name>/sweep/], or with a shard the
+    /// directory that holds part-K-of-N/ [default: hevsize-out/<plan name>/sweep-parts/].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print the summary as JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress on stderr.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// Shard reports (part-K-of-N/), or directories that hold them.
+    #[arg(value_name = "DIR", required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Out dir for the merged report [default: hevsize-out/<plan name>/sweep/].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print the summary as JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The shipped vehicle a new spec starts from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum InitKind {
+    /// The 350 V plug-in hybrid (vehicles/p2_phev.toml), for `capacity`.
+    Phev,
+    /// The 48 V mild hybrid (vehicles/p2_mhev.toml), for `power`.
+    Mhev,
+}
+
+#[derive(Debug, Args)]
+pub struct InitArgs {
+    /// The spec file to write (its fuel map goes to `data/` beside it); an existing file is
+    /// never replaced.
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// The shipped vehicle to start from.
+    #[arg(long, value_enum, default_value = "phev")]
+    pub from: InitKind,
 }

@@ -35,7 +35,10 @@ fn main() -> ExitCode {
         cli::Command::Power(a) => a.common.json,
         cli::Command::Capacity(a) => a.common.json,
         cli::Command::Cycles(a) => a.json,
-        cli::Command::Validate(_) => false,
+        cli::Command::Validate(a) => a.json,
+        cli::Command::Init(_) => false,
+        cli::Command::Sweep(a) => a.json,
+        cli::Command::Merge(a) => a.json,
     };
     let result = match &cli.command {
         cli::Command::Simulate(a) => commands::simulate::run(a),
@@ -43,6 +46,9 @@ fn main() -> ExitCode {
         cli::Command::Power(a) => commands::power::run(a),
         cli::Command::Capacity(a) => commands::capacity::run(a),
         cli::Command::Cycles(a) => commands::cycles::run(a),
+        cli::Command::Init(a) => commands::init::run(a),
+        cli::Command::Sweep(a) => commands::sweep::run(a),
+        cli::Command::Merge(a) => commands::merge::run(a),
     };
     match result.and_then(|()| stdout::finish().map_err(Failure::Output)) {
         Ok(()) => ExitCode::SUCCESS,

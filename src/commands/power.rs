@@ -55,6 +55,9 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
     let (vehicle, cycle) = (&loaded.vehicle, &loaded.cycle);
     let progress = Progress::new(&args.common);
     let report = run_power(vehicle, cycle, &params, &|stage| progress.say(stage))?;
+    for warning in report.validation.iter().filter_map(|r| r.warning.as_ref()) {
+        errln!("warning: {warning}");
+    }
 
     let procedure = "the WLTP charge-sustaining balance criterion of the validation runs";
     let summary = Summary {

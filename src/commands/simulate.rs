@@ -5,6 +5,7 @@ use serde::Serialize;
 
 use hevsize::report::simulate::{files, text};
 use hevsize::report::summary::{PhaseSummary, SpanSummary, phase_summaries};
+use hevsize::sizing::dp::DpRunError;
 use hevsize::sizing::simulate::{
     SimulateError, SimulateInput, SimulateParams, Simulation, run as run_simulation,
 };
@@ -34,7 +35,7 @@ struct Input<'a> {
 impl From<SimulateError> for Failure {
     fn from(e: SimulateError) -> Self {
         match e {
-            SimulateError::Miss(m) => Failure::Miss(m),
+            SimulateError::Miss(m) | SimulateError::Dp(DpRunError::Miss(m)) => Failure::Miss(m),
             SimulateError::Tune(t) => t.into(),
             other => Failure::Infeasible(other.to_string()),
         }
@@ -46,10 +47,12 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
     let (vehicle, cycle) = (&loaded.vehicle, &loaded.cycle);
     let params = SimulateParams {
         ice_only: args.ems == EmsChoice::IceOnly,
+        dp: args.ems == EmsChoice::Dp,
         s: args.s,
         tune_cs: args.tune_cs,
         soc_init: args.soc_init,
         allow_misses: args.allow_misses,
+        soc_points: args.soc_points,
     };
     params.check(vehicle)?;
     let simulation = run_simulation(vehicle, cycle, &params)?;
@@ -59,14 +62,19 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
         command: "simulate",
         hevsize_version: env!("CARGO_PKG_VERSION"),
         input: Input {
-            header: loaded.header(&args.common, args.tune_cs.then_some(procedure)),
+            header: loaded.header(&args.common, simulation.tuned.then_some(procedure)),
             params: &simulation.input,
         },
         simulation: &simulation,
         cycle: SpanSummary::new(&simulation.run.totals, fuel),
         phases: phase_summaries(cycle, &simulation.run, fuel),
     };
-    let dir = out_dir(&args.common, "simulate");
+    let label = match args.ems {
+        EmsChoice::IceOnly => "simulate-ice-only",
+        EmsChoice::Ecms => "simulate-ecms",
+        EmsChoice::Dp => "simulate-dp",
+    };
+    let dir = out_dir(&args.common, label);
     let mut out = open_out_dir(&dir, "simulate")?;
     out.write("summary.toml", to_toml(&summary).as_bytes())?;
     for (name, bytes) in files(&simulation, cycle) {

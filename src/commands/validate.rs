@@ -1,16 +1,22 @@
-//! `hevsize validate`: check a spec and print what was understood.
+//! `hevsize validate`: check a spec and print what was understood, as a person reads it or, with
+//! `--json`, as data.
 
 use hevsize::cycle::Cycle;
-use hevsize::report::validate::text;
+use hevsize::report::validate::{text, understood};
 
-use super::Failure;
+use super::{Failure, to_json};
 use crate::cli::ValidateArgs;
 
 pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
     let v = hevsize::spec::load(&args.vehicle)?;
     let cycle = args.cycle.as_deref().map(Cycle::load).transpose()?;
     let file = args.vehicle.display().to_string();
-    for line in text(&file, &v, cycle.as_ref()) {
+    let u = understood(&file, &v, cycle.as_ref());
+    if args.json {
+        outln!("{}", to_json(&u));
+        return Ok(());
+    }
+    for line in text(&u) {
         outln!("{line}");
     }
     Ok(())

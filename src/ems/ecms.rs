@@ -214,31 +214,43 @@ pub struct EcmsManager<'a> {
     pub policy: SPolicy,
     /// The hysteresis level the last step ran in (the start's before the first step).
     pub level: Level,
+    /// The adaptive policy's integral of the SoC error after the last step, s (zero for the
+    /// other policies).
+    pub soc_error_integral_s: f64,
     /// The step the level and `s` were last moved for, and that `s`.
     current: Option<(usize, f64)>,
 }
 
 impl<'a> EcmsManager<'a> {
-    /// The controller `ecms` under `policy`, starting in `level`.
-    pub fn new(ecms: Ecms<'a>, policy: SPolicy, level: Level) -> Self {
+    /// The controller `ecms` under `policy`, starting in `level` with the adaptive policy's
+    /// SoC-error integral at `soc_error_integral_s`.
+    pub fn new(ecms: Ecms<'a>, policy: SPolicy, level: Level, soc_error_integral_s: f64) -> Self {
         EcmsManager {
             ecms,
             policy,
             level,
+            soc_error_integral_s,
             current: None,
         }
     }
 }
 
 impl EnergyManager for EcmsManager<'_> {
-    /// The policy moves its level with the SoC at the first call for a step; further calls for
-    /// the same step (the best-effort search) run at the same `s`.
+    /// The policy moves its level (and the adaptive policy its SoC-error integral) with the SoC
+    /// at the first call for a step; further calls for the same step (the best-effort search)
+    /// run at the same `s`.
     fn decide(&mut self, index: usize, step: &StepDemand, soc: f64) -> Result<Decision, Shortfall> {
         let s = match self.current {
             Some((at, s)) if at == index => s,
             _ => {
-                let (level, s) = self.policy.step(self.level, soc);
+                let (level, s) = self.policy.step(self.level, soc, self.soc_error_integral_s);
                 self.level = level;
+                self.soc_error_integral_s = self.policy.integral_after(
+                    level,
+                    soc,
+                    step.duration_s,
+                    self.soc_error_integral_s,
+                );
                 self.current = Some((index, s));
                 s
             }

@@ -1,5 +1,6 @@
 //! The ECMS's settings (paper eq. 8-10), as `spec` builds them from `[ecms]`.
 
+use super::adaptive::PiGains;
 use super::equivalence::SPolicy;
 
 /// ECMS settings (paper eq. 8-10).
@@ -16,4 +17,7 @@ pub struct EcmsSettings {
     /// Pure electric driving (K0 open in traction) only up to this vehicle speed: unlimited for
     /// a plug-in, creeping speed for a mild hybrid (paper Table 1: no pure electric mode).
     pub electric_drive_max_speed_m_s: f64,
+    /// The adaptive policy's gains, which every charge-sustaining run uses when given (the
+    /// tuner's `sustaining_policy`).
+    pub adaptive_gains: Option<PiGains>,
 }

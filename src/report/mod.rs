@@ -4,12 +4,14 @@
 
 pub mod capacity;
 pub mod csv;
+pub mod cycle_info;
 pub mod finite;
 pub mod out_dir;
 pub mod plot;
 pub mod power;
 pub mod simulate;
 pub mod summary;
+pub mod sweep;
 pub mod trace;
 pub mod validate;
 

@@ -1,13 +1,46 @@
-//! The simulation's report: its trace and its text summary.
+//! The simulation's report: its trace, the DP's SoC figure and its text summary.
 
+use super::plot::{Chart, PALETTE};
 use super::summary::{PhaseSummary, SpanSummary};
 use super::trace::trace_csv;
 use crate::cycle::Cycle;
+use crate::sim::StepRecord;
 use crate::sizing::simulate::Simulation;
 
 /// A report's files besides the summary, by name, in the order they are written.
 pub fn files(sim: &Simulation, cycle: &Cycle) -> Vec<(&'static str, Vec<u8>)> {
-    vec![("trace.csv", trace_csv(cycle, [sim.run.records.as_slice()]))]
+    let mut files = vec![("trace.csv", trace_csv(cycle, [sim.run.records.as_slice()]))];
+    if sim.dp.is_some() {
+        let ecms = sim.ecms_reference.as_ref().map(|r| r.records.as_slice());
+        files.push(("soc.svg", soc_figure(&sim.run.records, ecms).into_bytes()));
+    }
+    files
+}
+
+/// The SoC over the cycle: the DP's replay and the tuned ECMS.
+fn soc_figure(dp: &[StepRecord], ecms: Option<&[StepRecord]>) -> String {
+    let series = |r: &[StepRecord]| -> Vec<(f64, f64)> {
+        r.iter().map(|p| (p.time_s, 100.0 * p.soc)).collect()
+    };
+    let lines: Vec<Vec<(f64, f64)>> = std::iter::once(dp).chain(ecms).map(series).collect();
+    let (lo, hi) = lines
+        .iter()
+        .flatten()
+        .fold((100.0f64, 0.0f64), |(lo, hi), &(_, s)| {
+            (lo.min(s), hi.max(s))
+        });
+    let t_max = dp.last().map_or(1.0, |p| p.time_s);
+    let mut chart = Chart::new(
+        "Battery SoC: the DP optimum and the tuned charge-sustaining ECMS",
+        "time (s)",
+        "SoC (%)",
+        (0.0, t_max),
+        ((lo - 1.0).floor(), (hi + 1.0).ceil()),
+    );
+    for (k, (line, label)) in lines.iter().zip(["DP", "ECMS, tuned"]).enumerate() {
+        chart.line(line, PALETTE[k], label);
+    }
+    chart.render()
 }
 
 /// The text summary, line by line: `span` and `phases` are the run's totals as the summary
@@ -31,11 +64,39 @@ pub fn text(
         c.distance_km, c.fuel_l_100km, c.co2_g_km
     ));
     let r = &sim.result;
-    if let (Some(s0), Some(s1), Some(s)) = (r.soc_initial, r.soc_final, r.s) {
+    if let (Some(s0), Some(s1)) = (r.soc_initial, r.soc_final) {
+        lines.push(match r.s {
+            Some(s) => format!(
+                "  SoC {:.4} -> {:.4}, Delta E_REESS {:+.1} Wh, s = {:.4}",
+                s0, s1, c.electric_energy_change_wh, s
+            ),
+            None => format!(
+                "  SoC {:.4} -> {:.4}, Delta E_REESS {:+.1} Wh",
+                s0, s1, c.electric_energy_change_wh
+            ),
+        });
+    }
+    if let Some(d) = &sim.dp {
         lines.push(format!(
-            "  SoC {:.4} -> {:.4}, Delta E_REESS {:+.1} Wh, s = {:.4}",
-            s0, s1, c.electric_energy_change_wh, s
+            "  DP on {} SoC points: replay {:.1} g, predicted {:.1} g ({:+.3} %)",
+            d.soc_points,
+            d.fuel_g,
+            d.predicted_fuel_g,
+            100.0 * d.prediction_difference
         ));
+        match (&d.ecms, d.ecms_gap, &d.ecms_error) {
+            (Some(e), Some(gap), _) => lines.push(format!(
+                "  tuned ECMS ({}, s = {:.4}): {:.1} g, {:.2} l/100 km, SoC -> {:.4}: {:+.2} % above the DP",
+                e.s_policy,
+                e.s,
+                e.fuel_g,
+                e.fuel_l_100km,
+                e.soc_final,
+                100.0 * gap
+            )),
+            (_, _, Some(err)) => lines.push(format!("  no ECMS reference: {err}")),
+            _ => {}
+        }
     }
     if let Some(cs) = &sim.charge_sustaining {
         lines.push(format!(

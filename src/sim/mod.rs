@@ -16,6 +16,7 @@
 use crate::demand::{Demand, StepDemand};
 use crate::ems::ecms::{Ecms, EcmsManager};
 use crate::ems::equivalence::{Level, SPolicy};
+use crate::ems::replay::ReplayManager;
 use crate::ems::{Decision, EnergyManager, Mode, Split};
 use crate::vehicle::Vehicle;
 
@@ -35,12 +36,15 @@ pub enum Plant<'m> {
 
 /// Which controller runs the powertrain.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Manager {
+pub enum Manager<'a> {
     /// The conventional vehicle: no EM, the engine always runs (idling at standstill), the
     /// auxiliaries on the alternator.
     IceOnly,
     /// The P2 hybrid under ECMS with an `s` policy.
     Ecms(SPolicy),
+    /// The P2 hybrid on given splits, one per step (a policy found offline, e.g. by
+    /// the DP), through the same plant step as the ECMS's ([`ReplayManager`]).
+    Replay(&'a [Split]),
 }
 
 /// Where a run starts: the SoC, and the ECMS's hysteresis level (paper Figure 8; unused by
@@ -49,6 +53,19 @@ pub enum Manager {
 pub struct Start {
     pub soc: f64,
     pub level: Level,
+    /// The adaptive policy's integral of the SoC error, s (zero for the other policies).
+    pub soc_error_integral_s: f64,
+}
+
+impl Start {
+    /// A start at `soc` in `level`, with no SoC error integrated yet.
+    pub fn new(soc: f64, level: Level) -> Self {
+        Start {
+            soc,
+            level,
+            soc_error_integral_s: 0.0,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -128,11 +145,11 @@ pub fn simulate(
     vehicle: &Vehicle,
     demand: &Demand,
     phases: usize,
-    manager: Manager,
+    manager: Manager<'_>,
     start: Start,
     options: Options,
 ) -> Result<Run, TraceMiss> {
-    let (run, level) = match manager {
+    let (run, level, integral_s) = match manager {
         Manager::IceOnly => {
             let run = drive(
                 vehicle,
@@ -142,13 +159,24 @@ pub fn simulate(
                 start.soc,
                 options,
             )?;
-            (run, start.level)
+            (run, start.level, start.soc_error_integral_s)
         }
         Manager::Ecms(policy) => {
-            let mut ecms = EcmsManager::new(ecms_of(vehicle), policy, start.level);
+            let mut ecms = EcmsManager::new(
+                ecms_of(vehicle),
+                policy,
+                start.level,
+                start.soc_error_integral_s,
+            );
             let plant = Plant::Hybrid(&mut ecms);
             let run = drive(vehicle, demand, phases, plant, start.soc, options)?;
-            (run, ecms.level)
+            (run, ecms.level, ecms.soc_error_integral_s)
+        }
+        Manager::Replay(splits) => {
+            let mut replay = ReplayManager { splits };
+            let plant = Plant::Hybrid(&mut replay);
+            let run = drive(vehicle, demand, phases, plant, start.soc, options)?;
+            (run, start.level, start.soc_error_integral_s)
         }
     };
     Ok(Run {
@@ -159,6 +187,7 @@ pub fn simulate(
         end: Start {
             soc: run.soc_end,
             level,
+            soc_error_integral_s: integral_s,
         },
         s_range: run.s_range,
     })

@@ -2,6 +2,7 @@
 
 pub mod capacity;
 pub mod checks;
+pub mod dp;
 pub mod ev_performance;
 pub mod pack;
 pub mod power;

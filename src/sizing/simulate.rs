@@ -1,16 +1,20 @@
-//! One vehicle over one cycle as one call (`hevsize simulate`): the conventional vehicle or the
+//! One vehicle over one cycle as one call (`hevsize simulate`): the conventional vehicle, the
 //! hybrid under ECMS, with its `s` given, from the spec's policy, or tuned for charge
-//! sustenance (the run every sizing method is built on).
+//! sustenance (the run every sizing method is built on), or the hybrid under the DP's policy
+//! ([`super::dp`]).
 
 use serde::Serialize;
 
 use super::checks::{ParamError, between};
+use super::dp::{self, DEFAULT_SOC_POINTS, DpReport, DpRun, DpRunError, MAX_SOC_POINTS};
 use crate::cycle::Cycle;
 use crate::demand::Demand;
+use crate::ems::dp::MIN_SOC_POINTS;
 use crate::ems::equivalence::SPolicy;
 use crate::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
 use crate::vehicle::Vehicle;
 use crate::wltp::charge_sustaining::{CsCheck, TuneError, balance_fraction, tune_s};
+use crate::wltp::tuner::sustaining_policy;
 
 /// The largest equivalence factor `--s`: at 100 the ECMS prices electric energy a hundred times
 /// above fuel and never uses the EM; the tuners search far below.
@@ -21,13 +25,18 @@ pub const MAX_EQUIVALENCE_FACTOR: f64 = 100.0;
 pub struct SimulateParams {
     /// The conventional vehicle (no EM, no battery mass) instead of the hybrid under ECMS.
     pub ice_only: bool,
+    /// The hybrid under the DP's policy instead of the ECMS.
+    pub dp: bool,
     /// A constant `s` instead of the spec's policy.
     pub s: Option<f64>,
-    /// Tune the sustaining `s` for charge sustenance.
+    /// Tune the sustaining `s` for charge sustenance (the default without `s` for a policy
+    /// that does not deplete by hysteresis).
     pub tune_cs: bool,
     /// The SoC at the start instead of the spec's.
     pub soc_init: Option<f64>,
     pub allow_misses: bool,
+    /// The DP's SoC grid points instead of [`DEFAULT_SOC_POINTS`].
+    pub soc_points: Option<usize>,
 }
 
 impl SimulateParams {
@@ -39,6 +48,17 @@ impl SimulateParams {
                 "--s, --tune-cs and --soc-init apply to --ems ecms only".into(),
             ));
         }
+        if self.dp && (self.s.is_some() || self.tune_cs || self.allow_misses) {
+            return Err(ParamError(
+                "--s, --tune-cs and --allow-misses do not apply to --ems dp (the DP chooses every split, ending at the start SoC; its ECMS reference is tuned for charge sustaining)".into(),
+            ));
+        }
+        if !self.dp && self.soc_points.is_some() {
+            return Err(ParamError("--soc-points applies to --ems dp only".into()));
+        }
+        let soc_points = self.soc_points.unwrap_or(DEFAULT_SOC_POINTS) as f64;
+        let (min, max) = (MIN_SOC_POINTS as f64, MAX_SOC_POINTS as f64);
+        between("soc-points", soc_points, min, max, "(SoC grid points)")?;
         let soc = self.soc_init.unwrap_or(vehicle.drive.soc_initial);
         if !(soc >= battery.soc_min && soc <= battery.soc_max) {
             return Err(ParamError(format!(
@@ -61,6 +81,8 @@ pub enum SimulateError {
     Miss(#[from] TraceMiss),
     #[error(transparent)]
     Tune(#[from] TuneError),
+    #[error(transparent)]
+    Dp(#[from] DpRunError),
     #[error(
         "S_mid has no effect on this run: the SoC stays above soc_max_1 ({soc_max_1}) where S_low acts; tune charge sustenance from the sustaining level, e.g. --soc-init {soc_max_1}"
     )]
@@ -97,8 +119,16 @@ pub struct Simulation {
     pub result: SimResult,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub charge_sustaining: Option<CsCheck>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dp: Option<DpReport>,
+    /// Whether `s` was tuned for charge sustenance (asked, or the default).
+    #[serde(skip)]
+    pub tuned: bool,
     #[serde(skip)]
     pub run: Run,
+    /// The DP's ECMS reference run, trace kept (`--ems dp`, where its tuner found an `s`).
+    #[serde(skip)]
+    pub ecms_reference: Option<Run>,
 }
 
 /// Runs `vehicle` over `cycle` as `params` ask (checked with [`SimulateParams::check`]).
@@ -108,7 +138,7 @@ pub fn run(
     params: &SimulateParams,
 ) -> Result<Simulation, SimulateError> {
     let drive = &vehicle.drive;
-    let ice_only = params.ice_only;
+    let (ice_only, dp) = (params.ice_only, params.dp);
     let soc = params.soc_init.unwrap_or(drive.soc_initial);
     let battery_mass_kg = if ice_only {
         0.0
@@ -122,10 +152,7 @@ pub fn run(
         keep_trace: true,
     };
     let mut policy = params.s.map(SPolicy::Constant).unwrap_or(drive.ecms.policy);
-    let start = Start {
-        soc,
-        level: policy.initial_level(soc),
-    };
+    let start = Start::new(soc, policy.initial_level(soc));
     let run_with = |p: SPolicy, options: Options| {
         let manager = if ice_only {
             Manager::IceOnly
@@ -135,7 +162,44 @@ pub fn run(
         simulate(vehicle, &demand, phases, manager, start, options)
     };
     let mut evaluations = None;
-    if params.tune_cs {
+    // Without a fixed `s`, a vehicle that does not deplete by hysteresis is tuned for charge
+    // sustaining: its spec's s is only a starting value.
+    let tune_cs = !ice_only
+        && !dp
+        && (params.tune_cs || (params.s.is_none() && !matches!(policy, SPolicy::Hysteresis(_))));
+    // A charge-sustaining run holds the start SoC: under the adaptive policy when the spec gives
+    // its gains (a hysteresis policy keeps its S_mid tuning without).
+    if tune_cs && drive.ecms.adaptive_gains.is_some() {
+        policy = sustaining_policy(&drive.ecms, soc, policy.sustaining_s());
+    }
+    if dp {
+        let soc_points = params.soc_points.unwrap_or(DEFAULT_SOC_POINTS);
+        let DpRun {
+            run,
+            report,
+            ecms_run,
+        } = dp::run(vehicle, &demand, cycle, start, options, soc_points)?;
+        return Ok(Simulation {
+            input: SimulateInput {
+                ems: "dp",
+                s_policy: "none",
+                battery_mass_kg,
+            },
+            result: SimResult {
+                soc_initial: Some(soc),
+                soc_final: Some(run.end.soc),
+                s: None,
+                s_tuner_evaluations: None,
+                cycle_energy_kwh: demand.cycle_energy_j() / 3.6e6,
+            },
+            charge_sustaining: Some(CsCheck::of_run(&run, &demand, cycle)),
+            dp: Some(report),
+            tuned: false,
+            run,
+            ecms_reference: ecms_run,
+        });
+    }
+    if tune_cs {
         let quick = Options {
             keep_trace: false,
             ..options
@@ -166,11 +230,7 @@ pub fn run(
     Ok(Simulation {
         input: SimulateInput {
             ems: if ice_only { "ice-only" } else { "ecms" },
-            s_policy: match (ice_only, policy) {
-                (true, _) => "none",
-                (false, SPolicy::Constant(_)) => "constant",
-                (false, SPolicy::Hysteresis(_)) => "soc_hysteresis",
-            },
+            s_policy: if ice_only { "none" } else { policy.name() },
             battery_mass_kg,
         },
         result: SimResult {
@@ -181,6 +241,9 @@ pub fn run(
             cycle_energy_kwh: demand.cycle_energy_j() / 3.6e6,
         },
         charge_sustaining: (!ice_only).then(|| CsCheck::of_run(&run, &demand, cycle)),
+        dp: None,
+        tuned: tune_cs,
         run,
+        ecms_reference: None,
     })
 }

@@ -2,15 +2,21 @@
 
 mod bad_input;
 mod capacity;
+mod cd_cs_ground;
+mod charge_sustaining;
 mod cycles;
+mod dp;
 mod flags;
 mod fuel_map_csv;
 mod golden;
+mod init;
 mod layout;
 mod manager_seam;
 mod misses;
+mod no_silent_nonsense;
 #[cfg(target_os = "linux")]
 mod out_dir;
+mod pack_verification;
 mod power;
 mod properties;
 mod road_load;
@@ -18,7 +24,10 @@ mod scale;
 mod simulate;
 mod soc_window;
 mod spec_mutations;
+mod sweep;
+mod sweep_scale;
 mod utility_factor;
+mod validate;
 mod validation_doc;
 
 /// Asserts that two report directories hold the same `files` files, byte for byte, besides the

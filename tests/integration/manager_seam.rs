@@ -29,10 +29,7 @@ fn replaying_the_ecms_splits_gives_the_ecms_run() {
     let demand = Demand::new(&v, &cycle, v.drive.battery.mass_kg());
     let soc = v.drive.soc_initial;
     let policy = SPolicy::Constant(2.5);
-    let start = Start {
-        soc,
-        level: policy.initial_level(soc),
-    };
+    let start = Start::new(soc, policy.initial_level(soc));
     let options = Options {
         allow_misses: false,
         keep_trace: true,

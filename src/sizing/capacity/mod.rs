@@ -15,12 +15,17 @@
 //! separate runs give.
 
 mod pipeline;
+mod target;
 #[cfg(test)]
 mod tests;
 
 pub use pipeline::{
     BatteryOut, CapacityInput, CapacityParams, CapacityReport, CapacityRunError, CurveResult, Em,
     EmRequirementOut, IceOnly, run,
+};
+pub use target::{
+    Estimate, Iteration, MAX_CAPACITY_KWH, MIN_CAPACITY_KWH, TargetError, TargetSizing, estimate,
+    size_for_target, whole_strings_kwh,
 };
 
 use std::collections::HashMap;
@@ -34,7 +39,6 @@ use crate::powertrain::battery::Battery;
 use crate::powertrain::transmission::Converter;
 use crate::vehicle::Vehicle;
 use crate::wltp::cd_cs::{CdCsError, CdCsTest, OvcResults, run_cd_cs_test};
-use crate::wltp::ovc::{target_capacity_kwh, target_utility_factor};
 use crate::wltp::utility_factor::UtilityFactor;
 
 /// One point of the ICE-only torque locus.
@@ -244,182 +248,6 @@ pub fn sweep(
     Ok((0..curves.len())
         .map(|k| by_capacity.iter().map(|rows| rows[k].clone()).collect())
         .collect())
-}
-
-/// The one-shot estimate of eq. 4 and 5 from a tentative capacity's result.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Estimate {
-    pub capacity_tentative_kwh: f64,
-    pub co2_result_g_km: f64,
-    pub utility_factor_result: f64,
-    pub r_cda_result_km: f64,
-    pub utility_factor_target: f64,
-    pub r_cda_target_km: f64,
-    pub capacity_target_kwh: f64,
-}
-
-/// One verification run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Iteration {
-    pub capacity_kwh: f64,
-    pub co2_weighted_g_km: f64,
-    pub r_cda_km: f64,
-    pub utility_factor_r_cda: f64,
-}
-
-/// The capacity sized for a CO2 target.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TargetSizing {
-    pub estimate: Estimate,
-    pub iterations: Vec<Iteration>,
-    pub row: CapacityRow,
-    pub test: CdCsTest,
-}
-
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum TargetError {
-    #[error(transparent)]
-    Capacity(#[from] CapacityError),
-    #[error(
-        "a weighted CO2 of {target_g_km} g/km is out of reach: the largest allowed capacity, {max_kwh} kWh, gives {best_g_km:.1} g/km at best"
-    )]
-    Unreachable {
-        target_g_km: f64,
-        max_kwh: f64,
-        best_g_km: f64,
-    },
-    #[error(
-        "a weighted CO2 of {target_g_km} g/km needs no plug-in battery: eq. 4 gives phi_Tar <= 0 for any target at or above M_Res / (1 - phi_Res) = {limit_g_km:.1} g/km (charge sustaining: {co2_cs_g_km:.1} g/km); choose a lower target"
-    )]
-    AboveChargeSustaining {
-        target_g_km: f64,
-        limit_g_km: f64,
-        co2_cs_g_km: f64,
-    },
-    #[error(
-        "the capacity for {target_g_km} g/km did not settle within 1 g/km in {iterations} iterations (last {last_kwh:.2} kWh at {last_g_km:.2} g/km)"
-    )]
-    NoConvergence {
-        target_g_km: f64,
-        iterations: usize,
-        last_kwh: f64,
-        last_g_km: f64,
-    },
-}
-
-/// Eq. 4 then the inverse of the curve `uf` then eq. 5: `(phi_Tar, R_CDA,Tar, E_Tar)` for a
-/// result, with E_Tar kept within `[MIN_CAPACITY_KWH, max_kwh]`.
-fn next_capacity(
-    uf: &UtilityFactor,
-    capacity_kwh: f64,
-    row: &CapacityRow,
-    target_g_km: f64,
-    max_kwh: f64,
-) -> Result<(f64, f64, f64), TargetError> {
-    let phi_tar =
-        target_utility_factor(row.utility_factor_r_cda, row.co2_weighted_g_km, target_g_km);
-    if phi_tar <= 0.0 {
-        return Err(TargetError::AboveChargeSustaining {
-            target_g_km,
-            limit_g_km: row.co2_weighted_g_km / (1.0 - row.utility_factor_r_cda),
-            co2_cs_g_km: row.co2_cs_g_km,
-        });
-    }
-    // Beyond the UF curve's end (d_n): the largest capacity, checked by the caller.
-    let Some(r_tar) = uf.distance_for_km(phi_tar) else {
-        return Ok((phi_tar, uf.max_distance_km(), max_kwh));
-    };
-    let e_tar =
-        target_capacity_kwh(r_tar, row.r_cda_km, capacity_kwh).clamp(MIN_CAPACITY_KWH, max_kwh);
-    Ok((phi_tar, r_tar, e_tar))
-}
-
-/// The smallest capacity the target sizing tries (and the sweep takes), kWh.
-pub const MIN_CAPACITY_KWH: f64 = 0.5;
-
-/// The largest capacity the pipeline takes, kWh: a plug-in pack of five tonnes or so.
-pub const MAX_CAPACITY_KWH: f64 = 500.0;
-
-const MAX_ITERATIONS: usize = 12;
-
-/// The one-shot estimate of eq. 4 and 5 under the curve `uf` from the test of
-/// `tentative_kwh`, with that test's row.
-pub fn estimate(
-    tests: &mut Tests,
-    uf: &UtilityFactor,
-    tentative_kwh: f64,
-    target_g_km: f64,
-    max_kwh: f64,
-) -> Result<(Estimate, CapacityRow), TargetError> {
-    let first = tests.row(tentative_kwh, uf)?;
-    let (phi_tar, r_tar, e_tar) = next_capacity(uf, tentative_kwh, &first, target_g_km, max_kwh)?;
-    let estimate = Estimate {
-        capacity_tentative_kwh: tentative_kwh,
-        co2_result_g_km: first.co2_weighted_g_km,
-        utility_factor_result: first.utility_factor_r_cda,
-        r_cda_result_km: first.r_cda_km,
-        utility_factor_target: phi_tar,
-        r_cda_target_km: r_tar,
-        capacity_target_kwh: e_tar,
-    };
-    Ok((estimate, first))
-}
-
-/// Sizes the capacity for `target_g_km` under the curve `uf` from `tentative_kwh`, never above
-/// `max_kwh`, on the tests of `tests`.
-pub fn size_for_target(
-    tests: &mut Tests,
-    uf: &UtilityFactor,
-    tentative_kwh: f64,
-    target_g_km: f64,
-    max_kwh: f64,
-) -> Result<TargetSizing, TargetError> {
-    let (estimate, first) = estimate(tests, uf, tentative_kwh, target_g_km, max_kwh)?;
-    let e_tar = estimate.capacity_target_kwh;
-    let unreachable = |best_g_km: f64| TargetError::Unreachable {
-        target_g_km,
-        max_kwh,
-        best_g_km,
-    };
-    let iteration = |row: &CapacityRow| Iteration {
-        capacity_kwh: row.capacity_kwh,
-        co2_weighted_g_km: row.co2_weighted_g_km,
-        r_cda_km: row.r_cda_km,
-        utility_factor_r_cda: row.utility_factor_r_cda,
-    };
-    let mut iterations = vec![iteration(&first)];
-    if (first.co2_weighted_g_km - target_g_km).abs() <= 1.0 {
-        return Ok(TargetSizing {
-            estimate,
-            iterations,
-            test: tests.test(tentative_kwh, uf)?,
-            row: first,
-        });
-    }
-    let mut e = e_tar;
-    for _ in 0..MAX_ITERATIONS {
-        let row = tests.row(e, uf)?;
-        iterations.push(iteration(&row));
-        if (row.co2_weighted_g_km - target_g_km).abs() <= 1.0 {
-            return Ok(TargetSizing {
-                estimate,
-                iterations,
-                test: tests.test(e, uf)?,
-                row,
-            });
-        }
-        if e >= max_kwh && row.co2_weighted_g_km > target_g_km {
-            return Err(unreachable(row.co2_weighted_g_km));
-        }
-        e = next_capacity(uf, e, &row, target_g_km, max_kwh)?.2;
-    }
-    let last = iterations.last().expect("at least one iteration");
-    Err(TargetError::NoConvergence {
-        target_g_km,
-        iterations: iterations.len(),
-        last_kwh: last.capacity_kwh,
-        last_g_km: last.co2_weighted_g_km,
-    })
 }
 
 /// A straight line fitted by least squares, with its coefficient of determination.

@@ -201,10 +201,7 @@ pub fn run(
     progress("power: ICE-only run");
     let ice_demand = Demand::new(vehicle, cycle, 0.0);
     let soc = vehicle.drive.soc_initial;
-    let start = Start {
-        soc,
-        level: vehicle.drive.ecms.policy.initial_level(soc),
-    };
+    let start = Start::new(soc, vehicle.drive.ecms.policy.initial_level(soc));
     let ice = simulate(
         vehicle,
         &ice_demand,

@@ -1,0 +1,173 @@
+//! `--ems dp` as one call: the DP's least-fuel charge-sustaining policy ([`crate::ems::dp`])
+//! replayed through the plant, beside the tuned charge-sustaining ECMS from the same SoC (the
+//! run `power` validates with), and the gap between the two.
+
+use serde::Serialize;
+
+use crate::cycle::Cycle;
+use crate::demand::Demand;
+use crate::ems::dp::{self, DEFAULT_BAND_WH, DpSettings};
+use crate::report::summary::SpanSummary;
+use crate::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
+use crate::vehicle::Vehicle;
+use crate::wltp::charge_sustaining::{CsCheck, TuneError};
+use crate::wltp::tuner::{charge_sustaining_run, sustaining_policy};
+
+/// The SoC grid points of `--soc-points` unless given.
+pub const DEFAULT_SOC_POINTS: usize = 401;
+
+/// The largest SoC grid of `--soc-points` (the DP keeps a cost-to-go per step and point).
+pub const MAX_SOC_POINTS: usize = 4001;
+
+/// Why the DP run stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum DpRunError {
+    #[error(transparent)]
+    Miss(#[from] TraceMiss),
+    /// The DP found no policy, or its policy does not sustain charge.
+    #[error("{0}")]
+    Infeasible(String),
+}
+
+/// The DP's figures beside the replay's.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DpReport {
+    pub soc_points: usize,
+    /// The SoC band the grid spans (the window, or a part of it about the start SoC).
+    pub band_soc_min: f64,
+    pub band_soc_max: f64,
+    /// How often the band was doubled because the trajectory reached its edge.
+    pub band_widenings: usize,
+    pub soc_grid_spacing: f64,
+    pub trajectory_soc_min: f64,
+    pub trajectory_soc_max: f64,
+    /// The least end SoC the DP was given: the start SoC.
+    pub end_soc_min: f64,
+    /// The replay's fuel, g (the figure the summary's totals hold).
+    pub fuel_g: f64,
+    /// The DP's own estimate (its cost-to-go at the start SoC), g.
+    pub predicted_fuel_g: f64,
+    /// predicted_fuel_g / fuel_g - 1: the interpolation's effect.
+    pub prediction_difference: f64,
+    /// The DP's fuel when it may end as low as the tuned ECMS ends (its `fuel_g` where the
+    /// ECMS ends at or above the start SoC), g.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fuel_at_ecms_end_soc_g: Option<f64>,
+    /// The tuned charge-sustaining ECMS's fuel / fuel_at_ecms_end_soc_g - 1.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ecms_gap: Option<f64>,
+    /// Why the ECMS reference did not run (its tuner found no sustaining s).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ecms_error: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ecms: Option<EcmsReference>,
+}
+
+/// The tuned charge-sustaining ECMS on the same vehicle, cycle and start SoC.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EcmsReference {
+    pub s_policy: &'static str,
+    pub s: f64,
+    pub s_tuner_evaluations: usize,
+    pub fuel_g: f64,
+    pub fuel_l_100km: f64,
+    pub soc_final: f64,
+    pub charge_sustaining: CsCheck,
+}
+
+/// The DP's run (its policy replayed through the plant), its report, and the tuned ECMS's run
+/// (trace kept, for the SoC figure) where its tuner found a sustaining `s`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DpRun {
+    pub run: Run,
+    pub report: DpReport,
+    pub ecms_run: Option<Run>,
+}
+
+/// Solves the DP on `soc_points` SoC points from `start`, replays it and runs the reference.
+pub fn run(
+    vehicle: &Vehicle,
+    demand: &Demand,
+    cycle: &Cycle,
+    start: Start,
+    options: Options,
+    soc_points: usize,
+) -> Result<DpRun, DpRunError> {
+    let phases = cycle.phases.len();
+    let solve = |end_soc_min: f64| {
+        let settings = DpSettings {
+            soc_points,
+            band_wh: DEFAULT_BAND_WH,
+            end_soc_min,
+        };
+        dp::solve(vehicle, demand, start.soc, settings)
+            .map_err(|e| DpRunError::Infeasible(e.to_string()))
+    };
+    let solution = solve(start.soc)?;
+    let replay = Manager::Replay(&solution.splits);
+    let run = simulate(vehicle, demand, phases, replay, start, options)?;
+    let check = CsCheck::of_run(&run, demand, cycle);
+    if !check.balanced {
+        return Err(DpRunError::Infeasible(format!(
+            "the DP's policy does not sustain charge: it ends at SoC {:.4} from {:.4}, a battery energy change of {:.1} Wh, above the {:.1} % of the fuel energy the balance criterion allows",
+            run.end.soc,
+            start.soc,
+            check.ress_energy_change_wh,
+            100.0 * check.balance_limit
+        )));
+    }
+    let fuel_g = run.totals.fuel_g;
+    // The reference: the tuned charge-sustaining ECMS from the same SoC, as `power` validates.
+    let (ecms, ecms_error, ecms_run) =
+        match charge_sustaining_run(vehicle, cycle, demand, start.soc, true) {
+            Ok(t) => {
+                let ecms_run = t.run;
+                let fuel = &vehicle.engine.fuel;
+                let policy = sustaining_policy(&vehicle.drive.ecms, start.soc, t.s);
+                let reference = EcmsReference {
+                    s_policy: policy.name(),
+                    s: t.s,
+                    s_tuner_evaluations: t.evaluations,
+                    fuel_g: ecms_run.totals.fuel_g,
+                    fuel_l_100km: SpanSummary::new(&ecms_run.totals, fuel).fuel_l_100km,
+                    soc_final: ecms_run.end.soc,
+                    charge_sustaining: CsCheck::of_run(&ecms_run, demand, cycle),
+                };
+                (Some(reference), None, Some(ecms_run))
+            }
+            Err(TuneError::Miss(m)) => return Err(m.into()),
+            Err(e) => (None, Some(e.to_string()), None),
+        };
+    // The gap at equal footing: where the ECMS ends below the start SoC (within the balance
+    // allowance), against the DP allowed to end as low.
+    let fuel_at_ecms_end_g = match &ecms {
+        Some(e) if e.soc_final < start.soc => Some(solve(e.soc_final)?.fuel_g),
+        Some(_) => Some(fuel_g),
+        None => None,
+    };
+    let report = DpReport {
+        soc_points,
+        band_soc_min: solution.band.0,
+        band_soc_max: solution.band.1,
+        band_widenings: solution.widenings,
+        soc_grid_spacing: solution.soc_spacing,
+        trajectory_soc_min: solution.soc_range.0,
+        trajectory_soc_max: solution.soc_range.1,
+        end_soc_min: start.soc,
+        fuel_g,
+        predicted_fuel_g: solution.predicted_fuel_g,
+        prediction_difference: solution.predicted_fuel_g / fuel_g - 1.0,
+        fuel_at_ecms_end_soc_g: fuel_at_ecms_end_g,
+        ecms_gap: ecms
+            .as_ref()
+            .zip(fuel_at_ecms_end_g)
+            .map(|(e, f)| e.fuel_g / f - 1.0),
+        ecms_error,
+        ecms,
+    };
+    Ok(DpRun {
+        run,
+        report,
+        ecms_run,
+    })
+}
