@@ -14,10 +14,12 @@
 //! ([`Tests`]) serves every curve, so sizing under several regulations in one run gives what
 //! separate runs give.
 
+mod linear_fit;
 mod pipeline;
 #[cfg(test)]
 mod tests;
 
+pub use linear_fit::{LinearFit, linear_fit};
 pub use pipeline::{
     BatteryOut, CapacityInput, CapacityParams, CapacityReport, CapacityRunError, CurveResult, Em,
     EmRequirementOut, IceOnly, run,
@@ -419,31 +421,5 @@ pub fn size_for_target(
         iterations: iterations.len(),
         last_kwh: last.capacity_kwh,
         last_g_km: last.co2_weighted_g_km,
-    })
-}
-
-/// A straight line fitted by least squares, with its coefficient of determination.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct LinearFit {
-    pub slope: f64,
-    pub intercept: f64,
-    pub r_squared: f64,
-}
-
-/// Least-squares line through `(x, y)` (the normal equations of `[x 1] [a b]' = y`); `None`
-/// for fewer than two distinct x.
-pub fn linear_fit(points: &[(f64, f64)]) -> Option<LinearFit> {
-    let n = points.len();
-    let a = nalgebra::DMatrix::from_fn(n, 2, |i, j| if j == 0 { points[i].0 } else { 1.0 });
-    let y = nalgebra::DVector::from_iterator(n, points.iter().map(|p| p.1));
-    let ata = a.transpose() * &a;
-    let coef = ata.lu().solve(&(a.transpose() * &y))?;
-    let mean = y.mean();
-    let ss_tot: f64 = y.iter().map(|v| (v - mean).powi(2)).sum();
-    let ss_res: f64 = (&a * &coef - &y).iter().map(|r| r * r).sum();
-    (ss_tot > 0.0).then(|| LinearFit {
-        slope: coef[0],
-        intercept: coef[1],
-        r_squared: 1.0 - ss_res / ss_tot,
     })
 }
