@@ -1,4 +1,6 @@
-//! One ECMS WLTC class 3b run on each shipped vehicle, with the spec's default torque grid.
+//! One ECMS WLTC class 3b run on each shipped vehicle, with the spec's default torque grid, and
+//! the tuned charge-sustaining run (the tuner's passes without a trace, as `power` and `simulate`
+//! make it) from the middle of the SoC window.
 
 mod common;
 
@@ -6,6 +8,7 @@ use hevsize::cycle::Cycle;
 use hevsize::demand::Demand;
 use hevsize::sim::{Manager, Options, Start, simulate};
 use hevsize::vehicle::Vehicle;
+use hevsize::wltp::tuner::charge_sustaining_run;
 
 fn main() {
     divan::main();
@@ -45,4 +48,22 @@ fn ecms_wltc_p2_mhev(bencher: divan::Bencher) {
 #[divan::bench]
 fn ecms_wltc_p2_phev(bencher: divan::Bencher) {
     run("p2_phev.toml", bencher);
+}
+
+fn tuned(file: &str, bencher: divan::Bencher) {
+    let (vehicle, cycle, demand) = setup(file);
+    let b = &vehicle.drive.battery;
+    let soc = 0.5 * (b.soc_min + b.soc_max);
+    bencher
+        .bench(|| charge_sustaining_run(&vehicle, &cycle, &demand, soc, false).expect("balances"));
+}
+
+#[divan::bench]
+fn tuned_cs_wltc_p2_mhev(bencher: divan::Bencher) {
+    tuned("p2_mhev.toml", bencher);
+}
+
+#[divan::bench]
+fn tuned_cs_wltc_p2_phev(bencher: divan::Bencher) {
+    tuned("p2_phev.toml", bencher);
 }
