@@ -4,6 +4,7 @@ pub mod capacity;
 pub mod checks;
 pub mod dp;
 pub mod ev_performance;
+pub mod ice_only;
 pub mod pack;
 pub mod power;
 pub mod simulate;

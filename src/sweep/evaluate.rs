@@ -5,6 +5,7 @@ use crate::demand::Demand;
 use crate::ems::equivalence::SPolicy;
 use crate::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
 use crate::sizing::capacity::{MAX_CAPACITY_KWH, MIN_CAPACITY_KWH, evaluate_capacity};
+use crate::sizing::ice_only::ice_only_run;
 use crate::sizing::power::{braking_energy_j, braking_points};
 use crate::vehicle::Vehicle;
 use crate::wltp::tuner::charge_sustaining_run;
@@ -254,17 +255,7 @@ fn fuel_and_co2(vehicle: &Vehicle, run: &Run) -> (f64, f64) {
 }
 
 fn power(vehicle: &Vehicle, cycle: &Cycle) -> Result<Vec<f64>, String> {
-    let ice_demand = Demand::new(vehicle, cycle, 0.0);
-    let soc = vehicle.drive.soc_initial;
-    let ice = simulate(
-        vehicle,
-        &ice_demand,
-        cycle.phases.len(),
-        Manager::IceOnly,
-        Start::new(soc, vehicle.drive.ecms.policy.initial_level(soc)),
-        Options::default(),
-    )
-    .map_err(|e| format!("ICE-only: {e}"))?;
+    let (_, ice) = ice_only_run(vehicle, cycle).map_err(|e| format!("ICE-only: {e}"))?;
     let (ice_fuel, _) = fuel_and_co2(vehicle, &ice);
     let demand = Demand::new(vehicle, cycle, vehicle.drive.battery.mass_kg());
     // As `power` validates: a charge-sustaining run from the middle of the SoC window.

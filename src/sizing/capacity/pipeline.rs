@@ -10,12 +10,12 @@ use super::{
     em_requirement, estimate, ice_torque_locus, linear_fit, size_for_target, sweep,
 };
 use crate::cycle::Cycle;
-use crate::demand::Demand;
 use crate::powertrain::RPM_TO_RAD_S;
 use crate::powertrain::motor::Motor;
-use crate::sim::{Manager, Options, Start, TraceMiss, simulate};
+use crate::sim::TraceMiss;
 use crate::sizing::checks::{MAX_CO2_G_KM, ParamError, between, list_between, positive_up_to};
 use crate::sizing::ev_performance::{EvPerformance, TractionPoint, ev_performance, traction_curve};
+use crate::sizing::ice_only::ice_only_run;
 use crate::sizing::pack::{PackDesign, design_pack};
 use crate::vehicle::Vehicle;
 use crate::wltp::cd_cs::{CdCsTest, OvcResults};
@@ -196,18 +196,7 @@ pub fn run(
     let curves = &params.utility_factors;
     // 1. The ICE-only run and the EM from its torque locus.
     progress("capacity: ICE-only run and torque locus");
-    let ice_demand = Demand::new(vehicle, cycle, 0.0);
-    let soc = vehicle.drive.soc_initial;
-    let start = Start::new(soc, vehicle.drive.ecms.policy.initial_level(soc));
-    let phases = cycle.phases.len();
-    let ice = simulate(
-        vehicle,
-        &ice_demand,
-        phases,
-        Manager::IceOnly,
-        start,
-        Options::default(),
-    )?;
+    let (ice_demand, ice) = ice_only_run(vehicle, cycle)?;
     let fuel = &vehicle.engine.fuel;
     let km = ice.totals.distance_m / 1000.0;
     let locus = ice_torque_locus(&ice_demand);

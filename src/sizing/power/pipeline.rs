@@ -11,13 +11,13 @@ use super::{
     braking_points, recovery_map,
 };
 use crate::cycle::Cycle;
-use crate::demand::Demand;
 use crate::powertrain::RPM_TO_RAD_S;
-use crate::sim::{Manager, Options, Start, TraceMiss, simulate};
+use crate::sim::TraceMiss;
 use crate::sizing::checks::{
     MAX_EM_POWER_KW, MAX_EM_SPEED_RPM, MAX_RECOVERY_MAP_CELLS, ParamError, grid, grid_len,
     list_between, positive_up_to, refuse,
 };
+use crate::sizing::ice_only::ice_only_run;
 use crate::sizing::pack::PackDesign;
 use crate::spec::show;
 use crate::vehicle::Vehicle;
@@ -195,21 +195,10 @@ pub fn run(
     progress: &dyn Fn(&str),
 ) -> Result<PowerReport, PowerRunError> {
     let args = params;
-    let phases = cycle.phases.len();
 
     // 1. The ICE-only run and its braking demand at the EM's place.
     progress("power: ICE-only run");
-    let ice_demand = Demand::new(vehicle, cycle, 0.0);
-    let soc = vehicle.drive.soc_initial;
-    let start = Start::new(soc, vehicle.drive.ecms.policy.initial_level(soc));
-    let ice = simulate(
-        vehicle,
-        &ice_demand,
-        phases,
-        Manager::IceOnly,
-        start,
-        Options::default(),
-    )?;
+    let (ice_demand, ice) = ice_only_run(vehicle, cycle)?;
     let fuel = &vehicle.engine.fuel;
     let km = ice.totals.distance_m / 1000.0;
     let ice_fuel_l_100km = fuel.l_per_100km(ice.totals.fuel_g, km);
