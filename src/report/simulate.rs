@@ -65,16 +65,20 @@ pub fn text(
     ));
     let r = &sim.result;
     if let (Some(s0), Some(s1)) = (r.soc_initial, r.soc_final) {
-        lines.push(match r.s {
-            Some(s) => format!(
-                "  SoC {:.4} -> {:.4}, Delta E_REESS {:+.1} Wh, s = {:.4}",
-                s0, s1, c.electric_energy_change_wh, s
+        // The s the steps ran at, not only the policy's sustaining factor: a hysteresis run
+        // that stays above its band runs at S_low throughout.
+        let s_used = match (r.s, sim.run.s_range) {
+            (Some(_), Some((lo, hi))) if lo == hi => format!(", s = {lo:.4} at every step"),
+            (Some(s), Some((lo, hi))) => format!(
+                ", s from {lo:.4} to {hi:.4} over the run ({} policy, sustaining s {s:.4})",
+                sim.input.s_policy
             ),
-            None => format!(
-                "  SoC {:.4} -> {:.4}, Delta E_REESS {:+.1} Wh",
-                s0, s1, c.electric_energy_change_wh
-            ),
-        });
+            _ => String::new(),
+        };
+        lines.push(format!(
+            "  SoC {:.4} -> {:.4}, Delta E_REESS {:+.1} Wh{s_used}",
+            s0, s1, c.electric_energy_change_wh
+        ));
     }
     if let Some(d) = &sim.dp {
         lines.push(format!(
@@ -120,7 +124,7 @@ pub fn text(
         lines.push(format!("  trace misses: {}", c.trace_misses));
     }
     lines.push(format!(
-        "  energy balance error {:.2e}",
+        "  energy balance: (fuel + battery) - (wheels + losses) = {:.2e} of the energy supplied",
         c.energy_balance_error
     ));
     lines

@@ -485,6 +485,29 @@ fn default_out_dir_is_under_the_working_directory() {
     );
 }
 
+/// Issue 13: the text summary says the s the steps ran at (the plug-in from its full charge runs
+/// at S_low, 0.3, throughout; it printed the S_mid of 2.5 before), and what the energy balance is.
+#[test]
+fn the_text_summary_says_the_s_the_steps_ran_at() {
+    let dir = tempfile::tempdir().unwrap();
+    let output = hevsize()
+        .arg("simulate")
+        .arg("--vehicle")
+        .arg(vehicle("p2_phev"))
+        .arg("--out")
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    assert!(output.status.success());
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(stdout.contains("s = 0.3000 at every step"), "{stdout}");
+    assert!(!stdout.contains("s = 2.5000"), "{stdout}");
+    assert!(
+        stdout.contains("energy balance: (fuel + battery) - (wheels + losses) = "),
+        "{stdout}"
+    );
+}
+
 /// Issue 13: the baseline and the hybrid, and runs on other cycles, keep their own default
 /// out dirs (one default dir for every run replaced the ICE-only baseline by the next ECMS run).
 #[test]
