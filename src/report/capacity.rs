@@ -286,7 +286,7 @@ pub fn text(
         w.co2_weighted_g_km
     ));
     lines.push(format!(
-        "  pack {}s{}p, {:.1} V, {:.0} Ah, {:.2} kWh, {:.0} kg; R_CDA {:.2} km, UF {:.3}, CS {:.2} l/100 km, peak EM current {:.0} A",
+        "  pack {}s{}p, {:.1} V, {:.0} Ah, {:.2} kWh, {:.0} kg; R_CDA {:.2} km, EAER {:.2} km, UF {:.3}",
         p.cells_in_series,
         p.cells_in_parallel,
         p.nominal_voltage_v,
@@ -294,13 +294,20 @@ pub fn text(
         p.energy_kwh,
         p.mass_kg,
         w.r_cda_km,
+        w.eaer_km,
         w.utility_factor_r_cda,
-        w.fc_cs_l_100km,
-        w.peak_em_current_a
+    ));
+    lines.push(format!(
+        "  fuel: charge sustaining {:.2} l/100 km, weighted {:.2} l/100 km; peak EM current {:.0} A",
+        w.fc_cs_l_100km, w.fc_weighted_l_100km, w.peak_em_current_a
     ));
     lines.push(format!(
         "  {:>6} {:>6} {:>8} {:>8} {:>7} {:>8} {:>6}",
         "kWh", "kg", "FC_CS", "FC_w", "CO2_w", "R_CDA", "UF"
+    ));
+    lines.push(format!(
+        "  {:>6} {:>6} {:>8} {:>8} {:>7} {:>8}",
+        "", "", "l/100km", "l/100km", "g/km", "km"
     ));
     for r in &report.sweep {
         lines.push(format!(

@@ -316,3 +316,27 @@ fn a_sweep_point_keeps_no_trace_and_gives_the_same_row() {
     );
     assert!(row_quick.peak_em_current_a > 0.0);
 }
+
+/// Issue 13: the text summary gives the weighted fuel and the EAER, and the sweep's units.
+#[test]
+fn the_text_summary_gives_weighted_fuel_eaer_and_units() {
+    let dir = tempfile::tempdir().unwrap();
+    let output = Command::cargo_bin("hevsize")
+        .unwrap()
+        .args(["capacity", "--sweep", "10", "--vehicle"])
+        .arg(vehicle())
+        .arg("--out")
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    assert!(output.status.success());
+    let text = String::from_utf8_lossy(&output.stdout);
+    assert!(text.contains(", EAER "), "{text}");
+    assert!(text.contains("l/100 km, weighted "), "{text}");
+    let header = text.lines().position(|l| l.contains("FC_CS")).unwrap();
+    let units = text.lines().nth(header + 1).unwrap();
+    assert!(
+        units.contains("l/100km") && units.contains("g/km"),
+        "{units}"
+    );
+}
