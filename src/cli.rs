@@ -213,6 +213,10 @@ pub struct PowerArgs {
         allow_negative_numbers = true
     )]
     pub validate_kw: Vec<f64>,
+    /// Peak battery current above which the design is flagged in the summary and on stderr
+    /// [default: 500 A for a pack up to 60 V, 600 A above].
+    #[arg(long, value_name = "A", allow_negative_numbers = true)]
+    pub max_current_a: Option<f64>,
 }
 
 #[derive(Debug, Args)]

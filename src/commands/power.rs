@@ -49,13 +49,15 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
         speed_max_rpm: args.speed_max_rpm,
         speed_step_rpm: args.speed_step_rpm,
         validate_kw: args.validate_kw.clone(),
+        max_current_a: args.max_current_a,
     };
     params.check()?;
     let loaded = load(&args.common)?;
     let (vehicle, cycle) = (&loaded.vehicle, &loaded.cycle);
     let progress = Progress::new(&args.common);
     let report = run_power(vehicle, cycle, &params, &|stage| progress.say(stage))?;
-    for warning in report.validation.iter().filter_map(|r| r.warning.as_ref()) {
+    let row_warnings = report.validation.iter().filter_map(|r| r.warning.as_ref());
+    for warning in report.warnings.iter().chain(row_warnings) {
         errln!("warning: {warning}");
     }
 

@@ -6,6 +6,7 @@ pub mod dp;
 pub mod ev_performance;
 pub mod ice_only;
 pub mod pack;
+pub mod plausibility;
 pub mod power;
 pub mod simulate;
 

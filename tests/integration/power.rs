@@ -204,3 +204,39 @@ fn a_sweep_point_that_cannot_validate_is_reported_not_fatal() {
     );
     assert_eq!(s["validation"].as_array().unwrap().len(), 2);
 }
+
+/// Issue 13: a design past what its voltage class usually carries is flagged in the summary and
+/// on stderr (the shipped mild hybrid's EM draws over 800 A at 48 V by eq. 15), and the
+/// threshold can be overridden.
+#[test]
+fn a_current_beyond_the_voltage_class_is_a_warning() {
+    let run = |extra: &[&str]| {
+        let dir = tempfile::tempdir().unwrap();
+        let output = Command::cargo_bin("hevsize")
+            .unwrap()
+            .args(["power", "--quiet", "--validate-kw", "10", "--vehicle"])
+            .arg(crate::shipped_vehicle("p2_mhev"))
+            .arg("--out")
+            .arg(dir.path().join("out"))
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(output.status.success());
+        let summary: toml::Table = std::fs::read_to_string(dir.path().join("out/summary.toml"))
+            .unwrap()
+            .parse()
+            .unwrap();
+        (
+            String::from_utf8_lossy(&output.stderr).into_owned(),
+            summary,
+        )
+    };
+    let (stderr, summary) = run(&[]);
+    let phrase = "above the 500 A usual for a low-voltage (up to 60 V) pack";
+    assert!(stderr.contains(phrase), "{stderr}");
+    let warnings = summary["warnings"].as_array().unwrap();
+    assert!(warnings[0].as_str().unwrap().contains(phrase));
+    let (stderr, summary) = run(&["--max-current-a", "2000"]);
+    assert!(!stderr.contains("usual for"), "{stderr}");
+    assert!(summary.get("warnings").is_none());
+}

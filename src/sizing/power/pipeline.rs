@@ -19,6 +19,7 @@ use crate::sizing::checks::{
 };
 use crate::sizing::ice_only::ice_only_run;
 use crate::sizing::pack::PackDesign;
+use crate::sizing::plausibility::{current_warning, usual_peak_current_a};
 use crate::spec::show;
 use crate::vehicle::Vehicle;
 use crate::wltp::charge_sustaining::TuneError;
@@ -42,6 +43,9 @@ pub struct PowerParams {
     pub speed_max_rpm: f64,
     pub speed_step_rpm: f64,
     pub validate_kw: Vec<f64>,
+    /// The peak battery current above which the design is flagged [default: the usual for the
+    /// pack's voltage class, see `sizing::plausibility`].
+    pub max_current_a: Option<f64>,
 }
 
 impl PowerParams {
@@ -84,6 +88,9 @@ impl PowerParams {
                 show(cells),
                 show(MAX_RECOVERY_MAP_CELLS)
             )));
+        }
+        if let Some(i) = a.max_current_a {
+            positive_up_to("max-current-a", i, 10_000.0, "A")?;
         }
         let validate = &a.validate_kw;
         list_between(
@@ -139,6 +146,9 @@ pub struct PowerReport {
     /// Sweep points that could not be validated, with the reason.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub validation_failures: Vec<SweepFailure>,
+    /// What is unusual about the design (e.g. a current above its voltage class's usual).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
     /// The braking steps of the ICE-only run at the EM's place.
     #[serde(skip)]
     pub points: Vec<BrakingPoint>,
@@ -302,6 +312,19 @@ pub fn run(
             recovered_share_eq13: chosen.row.recovered_share_eq13,
             efficiency_at_rated_point: motor.efficiency(w0, motor.peak_torque_nm),
             max_efficiency: motor.max_efficiency(),
+        },
+        warnings: {
+            let need = &chosen.design.need;
+            let limit = params
+                .max_current_a
+                .unwrap_or_else(|| usual_peak_current_a(need.voltage_v));
+            let peak = need
+                .traction_current_a
+                .abs()
+                .max(need.braking_current_a.abs());
+            current_warning(need.voltage_v, peak, limit)
+                .into_iter()
+                .collect()
         },
         battery: chosen.design.need,
         pack: chosen.design.pack,
