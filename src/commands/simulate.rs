@@ -69,7 +69,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
     let dir = out_dir(&args.common, "simulate");
     let mut out = open_out_dir(&dir, "simulate")?;
     out.write("summary.toml", to_toml(&summary).as_bytes())?;
-    for (name, bytes) in files(&simulation, cycle) {
+    for (name, bytes) in files(&simulation, cycle, vehicle) {
         out.write(name, &bytes)?;
     }
     let Some(written) = finish(out, &args.common, &summary)? else {

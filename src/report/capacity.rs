@@ -4,7 +4,8 @@
 use serde::Serialize;
 
 use super::csv::csv_of;
-use super::plot::{Chart, PALETTE};
+use super::maps::{em_map, em_points};
+use super::plot::{Chart, PALETTE, stack};
 use super::trace::trace_csv;
 use crate::cycle::Cycle;
 use crate::powertrain::RPM_TO_RAD_S;
@@ -28,11 +29,11 @@ pub fn files(report: &CapacityReport, cycle: &Cycle) -> Vec<(&'static str, Vec<u
             "fig10_em_working_points.svg",
             fig10(&report.locus, test, &report.motor).into_bytes(),
         ),
-        ("fig11_soc_speed.svg", fig11(test, cycle).into_bytes()),
         (
-            "fig12_capacity_sweep.svg",
-            fig12(&report.sweep).into_bytes(),
+            "fig11_soc_speed.svg",
+            fig11(test, cycle, report.battery.capacity_kwh).into_bytes(),
         ),
+        ("fig12_capacity_sweep.svg", fig12(report).into_bytes()),
     ];
     if report.by_utility_factor.len() > 1 {
         let (rows, curves) = (&report.sweep, &report.by_utility_factor);
@@ -137,43 +138,23 @@ fn locus_csv(locus: &[LocusPoint]) -> Vec<u8> {
     csv_of(&rows)
 }
 
-fn envelope(motor: &Motor) -> Vec<(f64, f64)> {
-    (0..=140)
-        .map(|k| motor.max_speed_rad_s * k as f64 / 140.0)
-        .map(|w| (w / RPM_TO_RAD_S, motor.max_torque_nm(w)))
-        .collect()
-}
-
 fn fig10(locus: &[LocusPoint], test: &CdCsTest, motor: &Motor) -> String {
     let ice: Vec<(f64, f64)> = locus
         .iter()
         .map(|p| (p.speed_rad_s / RPM_TO_RAD_S, p.torque_nm))
         .collect();
-    let em: Vec<(f64, f64)> = test
-        .cycles
-        .iter()
-        .flat_map(|r| r.records.iter())
-        .filter(|r| r.em_torque_nm != 0.0)
-        .map(|r| (r.em_speed_rad_s / RPM_TO_RAD_S, r.em_torque_nm))
-        .collect();
-    let env = envelope(motor);
-    let neg: Vec<(f64, f64)> = env.iter().map(|&(w, t)| (w, -t)).collect();
-    let t = motor.peak_torque_nm * 1.1;
-    Chart::new(
-        "EM working points in the CD+CS test and the ICE-only torque locus (Fig. 9-10)",
-        "speed (rpm)",
-        "torque (N m)",
-        (0.0, motor.max_speed_rad_s / RPM_TO_RAD_S),
-        (-t, t),
-    )
-    .scatter(&ice, PALETTE[4], "ICE-only torque request")
-    .scatter(&em, PALETTE[0], "EM working points")
-    .line(&env, "black", "EM envelope")
-    .line(&neg, "black", "")
-    .render()
+    let em = em_points(test.cycles.iter().flat_map(|r| r.records.iter()));
+    let mut chart = em_map(
+        motor,
+        "EM working points in the CD+CS test on its efficiency map (Fig. 9-10)",
+    );
+    chart
+        .scatter(&ice, "#000000", "ICE-only torque request (Fig. 9)")
+        .scatter(&em, PALETTE[1], "EM working points, CD+CS test");
+    chart.render()
 }
 
-fn fig11(test: &CdCsTest, cycle: &Cycle) -> String {
+fn fig11(test: &CdCsTest, cycle: &Cycle, capacity_kwh: f64) -> String {
     let duration = cycle.duration_s();
     let mut soc = Vec::new();
     let mut speed = Vec::new();
@@ -193,52 +174,105 @@ fn fig11(test: &CdCsTest, cycle: &Cycle) -> String {
     let n = test.results.transition_cycle as f64;
     let t_end = test.cycles.len() as f64 * duration;
     let mut chart = Chart::new(
-        "SoC and speed over the CD+CS test (Fig. 11)",
+        &format!("SoC and speed over the CD+CS test, {capacity_kwh:.2} kWh battery (Fig. 11)"),
         "time (s)",
         "SoC (%) / speed (km/h)",
         (0.0, t_end),
-        (0.0, 140.0),
+        // headroom above the WLTC's 131 km/h for the marker lines' labels
+        (0.0, 170.0),
     );
     chart
         .line(&speed, PALETTE[5], "speed (km/h)")
         .line(&soc, PALETTE[0], "SoC (%)");
-    chart.vline((n - 1.0) * duration, PALETTE[1], "cycle n starts");
-    chart.vline(n * duration, PALETTE[1], "confirmation n+1");
+    chart.vline(
+        (n - 1.0) * duration,
+        PALETTE[1],
+        "transition cycle n starts",
+    );
+    chart.vline(n * duration, PALETTE[1], "confirmation cycle n+1 starts");
     if let Some(t) = r_cda_time {
-        chart.vline(t, "black", "R_CDA");
+        chart.vline(
+            t,
+            "black",
+            &format!("R_CDA = {:.1} km", test.results.r_cda_km),
+        );
     }
     chart.render()
 }
 
-fn fig12(rows: &[CapacityRow]) -> String {
-    let x_max = rows.iter().map(|r| r.capacity_kwh).fold(1.0, f64::max);
-    let range: Vec<(f64, f64)> = rows.iter().map(|r| (r.capacity_kwh, r.r_cda_km)).collect();
-    let co2: Vec<(f64, f64)> = rows
+/// A panel of Fig. 12: one quantity against capacity, with the chosen capacity marked.
+fn sweep_panel(
+    title: &str,
+    y_label: &str,
+    points: &[(f64, f64)],
+    x_max: f64,
+    chosen_kwh: f64,
+) -> Chart {
+    let (lo, hi) = points
         .iter()
-        .map(|r| (r.capacity_kwh, r.co2_weighted_g_km))
-        .collect();
-    let uf: Vec<(f64, f64)> = rows
-        .iter()
-        .map(|r| (r.capacity_kwh, 100.0 * r.utility_factor_r_cda))
-        .collect();
-    let y_max = range
-        .iter()
-        .chain(&co2)
-        .chain(&uf)
-        .map(|p| p.1)
-        .fold(100.0, f64::max)
-        * 1.05;
-    Chart::new(
-        "Range, weighted CO2 and utility factor against capacity (Fig. 12)",
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.1), hi.max(p.1))
+        });
+    let margin = 0.08 * (hi - lo).max(1e-3 * hi.abs().max(1.0));
+    let mut chart = Chart::new(
+        title,
         "battery capacity (kWh)",
-        "R_CDA (km) / CO2 (g/km) / UF (%)",
+        y_label,
         (0.0, x_max),
-        (0.0, y_max),
+        (lo - margin, hi + margin),
     )
-    .line(&range, PALETTE[0], "R_CDA (km)")
-    .line(&co2, PALETTE[1], "weighted CO2 (g/km)")
-    .line(&uf, PALETTE[2], "cumulative UF (%)")
-    .render()
+    .with_plot_height(170.0);
+    chart.vline(chosen_kwh, "black", &format!("chosen {chosen_kwh:.2} kWh"));
+    chart
+}
+
+fn fig12(report: &CapacityReport) -> String {
+    let rows = &report.sweep;
+    let chosen = report.battery.capacity_kwh;
+    let target = report.input.target_co2_g_km;
+    let x_max = rows
+        .iter()
+        .map(|r| r.capacity_kwh)
+        .chain([chosen])
+        .fold(1.0, f64::max)
+        * 1.05;
+    let of = |f: fn(&CapacityRow) -> f64| {
+        rows.iter()
+            .map(|r| (r.capacity_kwh, f(r)))
+            .collect::<Vec<_>>()
+    };
+    let range = of(|r| r.r_cda_km);
+    let mut co2 = of(|r| r.co2_weighted_g_km);
+    let uf = of(|r| r.utility_factor_r_cda);
+    let mut a = sweep_panel(
+        "Charge-depleting range R_CDA against capacity (Fig. 12)",
+        "R_CDA (km)",
+        &range,
+        x_max,
+        chosen,
+    );
+    a.line_marked(&range, PALETTE[0], "");
+    // the target on the CO2 panel's scale
+    co2.push((0.0, target));
+    let mut b = sweep_panel(
+        "Weighted CO2 against capacity",
+        "weighted CO2 (g/km)",
+        &co2,
+        x_max,
+        chosen,
+    );
+    co2.pop();
+    b.line_marked(&co2, PALETTE[1], "weighted CO2, sweep")
+        .hline(target, PALETTE[2], &format!("target {target} g/km"));
+    let mut c = sweep_panel(
+        "Cumulative utility factor at R_CDA against capacity",
+        "UF(R_CDA) (-)",
+        &uf,
+        x_max,
+        chosen,
+    );
+    c.line_marked(&uf, PALETTE[3], "");
+    stack(&[a, b, c])
 }
 
 /// The text summary, line by line.

@@ -4,7 +4,9 @@
 
 pub mod capacity;
 pub mod csv;
+pub mod energy_flow;
 pub mod finite;
+pub mod maps;
 pub mod out_dir;
 pub mod plot;
 pub mod power;

@@ -2,7 +2,8 @@
 //! function per file, and its text summary.
 
 use super::csv::csv_bytes;
-use super::plot::{Chart, PALETTE, contour};
+use super::maps::{bsfc_map, em_map, em_points, engine_points};
+use super::plot::{Chart, PALETTE, contour, stack};
 use super::trace::trace_csv;
 use crate::cycle::Cycle;
 use crate::powertrain::RPM_TO_RAD_S;
@@ -28,7 +29,7 @@ pub fn files(report: &PowerReport, cycle: &Cycle) -> Vec<(&'static str, Vec<u8>)
         ("cs_trace.csv", trace_csv(cycle, [records.as_slice()])),
         (
             "fig13_braking_distribution.svg",
-            fig13(&report.distribution).into_bytes(),
+            fig13(&report.distribution, points).into_bytes(),
         ),
         (
             "fig14_braking_points.svg",
@@ -40,6 +41,8 @@ pub fn files(report: &PowerReport, cycle: &Cycle) -> Vec<(&'static str, Vec<u8>)
             fig18(&report.validation).into_bytes(),
         ),
         ("fig19_soc.svg", fig19(&soc).into_bytes()),
+        ("em_efficiency_map.svg", em_map_of(report).into_bytes()),
+        ("engine_bsfc_map.svg", bsfc_of(report).into_bytes()),
     ]
 }
 
@@ -200,31 +203,52 @@ fn rows_csv(rows: &[Row]) -> Vec<u8> {
     )
 }
 
-fn fig13(d: &Distribution) -> String {
-    let max = d.max_time_s();
+/// Braking energy per (speed, power) cell of the distribution's grid, Wh.
+fn energy_wh(d: &Distribution, points: &[BrakingPoint]) -> Vec<Vec<f64>> {
+    let mut e = vec![vec![0.0; d.power_edges_w.len() - 1]; d.speed_edges_rad_s.len() - 1];
+    let (dw, dp) = (d.speed_edges_rad_s[1], d.power_edges_w[1]);
+    for p in points {
+        let i = ((p.speed_rad_s / dw) as usize).min(e.len() - 1);
+        let j = ((p.power_w / dp) as usize).min(e[i].len() - 1);
+        e[i][j] += p.power_w * p.duration_s / 3600.0;
+    }
+    e
+}
+
+fn fig13(d: &Distribution, points: &[BrakingPoint]) -> String {
+    let energy = energy_wh(d, points);
+    let max = energy.iter().flatten().fold(0.0f64, |a, &b| a.max(b));
     let mut cells = Vec::new();
-    for (i, row) in d.time_s.iter().enumerate() {
-        for (j, &t) in row.iter().enumerate().filter(|(_, t)| **t > 0.0) {
+    for (i, row) in energy.iter().enumerate() {
+        for (j, &e) in row.iter().enumerate().filter(|(_, e)| **e > 0.0) {
             cells.push((
                 i as f64 * SPEED_BIN_RPM,
                 (i + 1) as f64 * SPEED_BIN_RPM,
                 j as f64 * POWER_BIN_KW,
                 (j + 1) as f64 * POWER_BIN_KW,
-                t / max,
+                e,
             ));
         }
     }
-    let x_max = d.speed_edges_rad_s.last().copied().unwrap_or(1.0) / RPM_TO_RAD_S;
-    let y_max = d.power_edges_w.last().copied().unwrap_or(1.0) / 1e3;
-    Chart::new(
-        "Braking power distribution over EM speed (Fig. 13; darker = more time)",
+    let x_min = cells.iter().map(|c| c.0).fold(f64::INFINITY, f64::min);
+    let x_min = if x_min.is_finite() {
+        (x_min - SPEED_BIN_RPM).max(0.0)
+    } else {
+        0.0
+    };
+    let x_max = cells.iter().map(|c| c.1).fold(SPEED_BIN_RPM, f64::max) + SPEED_BIN_RPM;
+    let y_max = cells.iter().map(|c| c.3).fold(POWER_BIN_KW, f64::max);
+    let mut chart = Chart::new(
+        &format!(
+            "Braking energy over EM speed and braking power, {SPEED_BIN_RPM:.0} rpm x {POWER_BIN_KW:.0} kW cells (Fig. 13)"
+        ),
         "EM speed (rpm)",
         "braking power (kW)",
-        (0.0, x_max),
+        (x_min, x_max),
         (0.0, y_max),
-    )
-    .heat(&cells)
-    .render()
+    );
+    chart.heat(&cells, (0.0, max), "braking energy per cell (Wh)");
+    chart.render()
 }
 
 fn characteristic(p0_w: f64, w0: f64, x_max_rpm: f64) -> Vec<(f64, f64)> {
@@ -246,8 +270,9 @@ fn fig14(points: &[BrakingPoint], p0_w: f64, w0: f64) -> String {
     let x_max = points
         .iter()
         .map(|p| p.speed_rad_s / RPM_TO_RAD_S)
-        .fold(1.0, f64::max);
-    let y_max = points.iter().map(|p| p.power_w / 1e3).fold(1.0, f64::max);
+        .fold(1.0, f64::max)
+        * 1.03;
+    let y_max = points.iter().map(|p| p.power_w / 1e3).fold(1.0, f64::max) * 1.05;
     Chart::new(
         "Braking points and the EM characteristic (Fig. 14)",
         "EM speed (rpm)",
@@ -284,7 +309,7 @@ fn fig16(map: &RecoveryMap, p0_w: f64, w0: f64) -> String {
                 x[j] + dx / 2.0,
                 y[i] - dy / 2.0,
                 y[i] + dy / 2.0,
-                s,
+                100.0 * s,
             ));
         }
     }
@@ -299,7 +324,11 @@ fn fig16(map: &RecoveryMap, p0_w: f64, w0: f64) -> String {
         (x[0], *x.last().unwrap_or(&x[0])),
         (y[0], *y.last().unwrap_or(&y[0])),
     );
-    chart.heat(&cells);
+    chart.heat(
+        &cells,
+        (0.0, 100.0),
+        "recovered share of braking energy (%)",
+    );
     for (k, level) in [0.5, 0.7, 0.8, 0.9, 0.95].into_iter().enumerate() {
         chart.segments(
             &contour(&x, &y, &z, level),
@@ -307,35 +336,87 @@ fn fig16(map: &RecoveryMap, p0_w: f64, w0: f64) -> String {
             &format!("{:.0} %", 100.0 * level),
         );
     }
-    chart.scatter(&[(w0 / RPM_TO_RAD_S, p0_w / 1e3)], "black", "chosen EM");
+    chart.marker(
+        (w0 / RPM_TO_RAD_S, p0_w / 1e3),
+        PALETTE[1],
+        &format!(
+            "chosen EM: {:.1} kW at {:.0} rpm",
+            p0_w / 1e3,
+            w0 / RPM_TO_RAD_S
+        ),
+    );
     chart.render()
 }
 
+/// The range of the points' y values with a margin of a tenth of the span each side.
+fn fitted(points: &[&[(f64, f64)]]) -> (f64, f64) {
+    let (lo, hi) = points
+        .iter()
+        .flat_map(|p| p.iter())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.1), hi.max(p.1))
+        });
+    let margin = 0.1 * (hi - lo).max(1.0);
+    (lo - margin, hi + margin)
+}
+
 fn fig18(rows: &[Row]) -> String {
-    let rec: Vec<(f64, f64)> = rows
-        .iter()
-        .map(|r| (r.max_power_kw, 100.0 * r.recovered_share_eq13))
-        .collect();
-    let sim: Vec<(f64, f64)> = rows
-        .iter()
-        .map(|r| (r.max_power_kw, 100.0 * r.recovered_share_simulated))
-        .collect();
-    let save: Vec<(f64, f64)> = rows
-        .iter()
-        .map(|r| (r.max_power_kw, 100.0 * r.fuel_saving))
-        .collect();
-    let x_max = rows.iter().map(|r| r.max_power_kw).fold(1.0, f64::max);
-    Chart::new(
-        "Recovered energy and fuel saving against EM power (Fig. 18)",
+    let of = |f: fn(&Row) -> f64| {
+        rows.iter()
+            .map(|r| (r.max_power_kw, 100.0 * f(r)))
+            .collect::<Vec<_>>()
+    };
+    let rec = of(|r| r.recovered_share_eq13);
+    let sim = of(|r| r.recovered_share_simulated);
+    let save = of(|r| r.fuel_saving);
+    let x_max = rows.iter().map(|r| r.max_power_kw).fold(1.0, f64::max) * 1.05;
+    let mut a = Chart::new(
+        "Recovered braking energy against EM power (Fig. 18)",
         "EM maximum power (kW)",
-        "%",
+        "recovered share (%)",
         (0.0, x_max),
-        (0.0, 100.0),
+        fitted(&[&rec, &sim]),
     )
-    .line(&rec, PALETTE[0], "recovered, eq. 13")
-    .line(&sim, PALETTE[3], "recovered, simulation")
-    .line(&save, PALETTE[1], "fuel saving")
-    .render()
+    .with_plot_height(200.0);
+    a.line_marked(&rec, PALETTE[0], "recovered, eq. 13").rings(
+        &sim,
+        PALETTE[1],
+        "recovered, simulation (CS ECMS run)",
+    );
+    let mut b = Chart::new(
+        "Fuel saving against the ICE-only vehicle",
+        "EM maximum power (kW)",
+        "fuel saving (%)",
+        (0.0, x_max),
+        fitted(&[&save]),
+    )
+    .with_plot_height(200.0);
+    b.line_marked(&save, PALETTE[1], "fuel saving, CS ECMS");
+    stack(&[a, b])
+}
+
+/// The chosen design's EM efficiency map with its validated run's EM working points.
+fn em_map_of(report: &PowerReport) -> String {
+    let v = &report.validated;
+    let mut chart = em_map(
+        &v.design.vehicle.drive.motor,
+        &format!(
+            "Chosen EM ({:.1} kW): working points of the CS run on its efficiency map",
+            report.max_power_w / 1e3
+        ),
+    );
+    chart.scatter(&em_points(&v.run.records), PALETTE[1], "EM working points");
+    chart.render()
+}
+
+/// The engine's BSFC map with the chosen design's CS run's engine working points.
+fn bsfc_of(report: &PowerReport) -> String {
+    let v = &report.validated;
+    bsfc_map(
+        &v.design.vehicle.engine,
+        &engine_points(&v.run.records),
+        "Engine working points of the chosen design's CS run on its BSFC map",
+    )
 }
 
 fn fig19(soc: &[(f64, f64)]) -> String {

@@ -1,13 +1,37 @@
 //! The simulation's report: its trace and its text summary.
 
+use super::energy_flow::energy_flow;
+use super::maps::{bsfc_map, em_map, em_points, engine_points};
+use super::plot::PALETTE;
 use super::summary::{PhaseSummary, SpanSummary};
 use super::trace::trace_csv;
 use crate::cycle::Cycle;
 use crate::sizing::simulate::Simulation;
+use crate::vehicle::Vehicle;
 
-/// A report's files besides the summary, by name, in the order they are written.
-pub fn files(sim: &Simulation, cycle: &Cycle) -> Vec<(&'static str, Vec<u8>)> {
-    vec![("trace.csv", trace_csv(cycle, [sim.run.records.as_slice()]))]
+/// A report's files besides the summary, by name, in the order they are written: the trace,
+/// the engine's BSFC map and the EM's efficiency map with the run's working points, and where
+/// the run's energy went.
+pub fn files(sim: &Simulation, cycle: &Cycle, vehicle: &Vehicle) -> Vec<(&'static str, Vec<u8>)> {
+    let records = &sim.run.records;
+    let how = format!("{}, {}", cycle.name, sim.input.ems);
+    let mut em = em_map(
+        &vehicle.drive.motor,
+        &format!("EM working points on its efficiency map ({how})"),
+    );
+    em.scatter(&em_points(records), PALETTE[1], "EM working points");
+    let bsfc = bsfc_map(
+        &vehicle.engine,
+        &engine_points(records),
+        &format!("Engine working points on its BSFC map ({how})"),
+    );
+    let flow = energy_flow(&sim.run.totals, &format!("Energy flow ({how})"));
+    vec![
+        ("trace.csv", trace_csv(cycle, [records.as_slice()])),
+        ("engine_bsfc_map.svg", bsfc.into_bytes()),
+        ("em_efficiency_map.svg", em.render().into_bytes()),
+        ("energy_flow.svg", flow.into_bytes()),
+    ]
 }
 
 /// The text summary, line by line: `span` and `phases` are the run's totals as the summary

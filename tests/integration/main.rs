@@ -3,6 +3,7 @@
 mod bad_input;
 mod capacity;
 mod cycles;
+mod figures;
 mod flags;
 mod fuel_map_csv;
 mod golden;

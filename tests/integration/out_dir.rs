@@ -12,8 +12,15 @@ use crate::shipped_vehicle;
 const EXIT_INVALID: i32 = 2;
 const EXIT_INFEASIBLE: i32 = 3;
 const MARKER: &str = ".hevsize-report";
-/// What `simulate` writes: the marker and two files.
-const SIMULATE_FILES: [&str; 3] = [MARKER, "summary.toml", "trace.csv"];
+/// What `simulate` writes: the marker, the summary, the trace and three figures (sorted).
+const SIMULATE_FILES: [&str; 6] = [
+    MARKER,
+    "em_efficiency_map.svg",
+    "energy_flow.svg",
+    "engine_bsfc_map.svg",
+    "summary.toml",
+    "trace.csv",
+];
 
 fn hevsize() -> Command {
     Command::new(env!("CARGO_BIN_EXE_hevsize"))

@@ -1,0 +1,191 @@
+//! The component maps the figures draw working points on: the EM's efficiency map (paper
+//! Fig. 10 draws the EM working points on it) and the engine's brake specific fuel consumption
+//! map, each as a heat map with its colour bar, contour lines and the envelope.
+
+use super::plot::{Chart, PALETTE, Segment, contour};
+use crate::powertrain::RPM_TO_RAD_S;
+use crate::powertrain::engine::Engine;
+use crate::powertrain::motor::Motor;
+use crate::sim::StepRecord;
+
+/// Cells along each axis of a map.
+const CELLS: usize = 60;
+/// The efficiency the EM map's colour scale starts from, %.
+const EM_SCALE_LOW_PERCENT: f64 = 70.0;
+/// The EM map's contours, %.
+const EM_CONTOURS_PERCENT: [f64; 4] = [80.0, 85.0, 90.0, 94.0];
+/// Engine torque below this share of the peak is left off the BSFC map (BSFC grows without
+/// bound as the torque goes to zero).
+const BSFC_LOWEST_TORQUE_SHARE: f64 = 0.05;
+/// The BSFC map's contours, as multiples of the map's lowest BSFC.
+const BSFC_CONTOURS: [f64; 4] = [1.05, 1.1, 1.25, 1.5];
+/// The BSFC colour scale spans the lowest BSFC to this multiple of it.
+const BSFC_SCALE_HIGH: f64 = 2.0;
+
+/// A trace's EM working points, (rpm, N m), where the EM gives or takes torque.
+pub fn em_points<'a>(records: impl IntoIterator<Item = &'a StepRecord>) -> Vec<(f64, f64)> {
+    records
+        .into_iter()
+        .filter(|r| r.em_torque_nm != 0.0)
+        .map(|r| (r.em_speed_rad_s / RPM_TO_RAD_S, r.em_torque_nm))
+        .collect()
+}
+
+/// A trace's engine working points, (rpm, N m), where the engine burns fuel and drives.
+pub fn engine_points<'a>(records: impl IntoIterator<Item = &'a StepRecord>) -> Vec<(f64, f64)> {
+    records
+        .into_iter()
+        .filter(|r| r.fuel_rate_g_s > 0.0 && r.engine_torque_nm > 0.0)
+        .map(|r| (r.engine_speed_rad_s / RPM_TO_RAD_S, r.engine_torque_nm))
+        .collect()
+}
+
+/// Nodes from `lo` to `hi`, `CELLS + 1` of them.
+fn nodes(lo: f64, hi: f64) -> Vec<f64> {
+    (0..=CELLS)
+        .map(|k| lo + (hi - lo) * k as f64 / CELLS as f64)
+        .collect()
+}
+
+/// Heat cells of `value` (rpm, N m) on the grid's cells where it is given and finite at the
+/// centre.
+fn cells(
+    speeds_rpm: &[f64],
+    torques_nm: &[f64],
+    value: impl Fn(f64, f64) -> Option<f64>,
+) -> Vec<(f64, f64, f64, f64, f64)> {
+    let mut out = Vec::new();
+    for w in speeds_rpm.windows(2) {
+        for t in torques_nm.windows(2) {
+            let v = value((w[0] + w[1]) / 2.0, (t[0] + t[1]) / 2.0);
+            if let Some(v) = v.filter(|v| v.is_finite()) {
+                out.push((w[0], w[1], t[0], t[1], v));
+            }
+        }
+    }
+    out
+}
+
+/// The contour of `f` at `level` on the grid, kept where both ends are finite and `inside`.
+fn contour_inside(
+    speeds_rpm: &[f64],
+    torques_nm: &[f64],
+    f: &impl Fn(f64, f64) -> f64,
+    level: f64,
+    inside: &impl Fn(f64, f64) -> bool,
+) -> Vec<Segment> {
+    let z: Vec<Vec<f64>> = speeds_rpm
+        .iter()
+        .map(|&w| torques_nm.iter().map(|&t| f(w, t)).collect())
+        .collect();
+    contour(speeds_rpm, torques_nm, &z, level)
+        .into_iter()
+        .filter(|&(a, b)| [a.0, a.1, b.0, b.1].iter().all(|v| v.is_finite()))
+        .filter(|&(a, b)| inside(a.0, a.1) && inside(b.0, b.1))
+        .collect()
+}
+
+/// The EM's efficiency map (eq. 7, 9's loss model) inside its envelope, motoring and
+/// generating, with its envelope; the caller adds the working points.
+pub fn em_map(motor: &Motor, title: &str) -> Chart {
+    let rpm_max = motor.max_speed_rad_s / RPM_TO_RAD_S;
+    let t_max = motor.peak_torque_nm * 1.1;
+    let (speeds, torques) = (nodes(0.0, rpm_max), nodes(-t_max, t_max));
+    let percent = |rpm: f64, t: f64| 100.0 * motor.efficiency(rpm * RPM_TO_RAD_S, t);
+    let inside = |rpm: f64, t: f64| t.abs() <= motor.max_torque_nm(rpm * RPM_TO_RAD_S) + 1e-9;
+    let top = (100.0 * motor.max_efficiency()).ceil();
+    let mut chart = Chart::new(
+        title,
+        "EM speed (rpm)",
+        "EM torque (N m)",
+        (0.0, rpm_max),
+        (-t_max, t_max),
+    );
+    chart.heat(
+        &cells(&speeds, &torques, |w, t| {
+            inside(w, t).then(|| percent(w, t))
+        }),
+        (EM_SCALE_LOW_PERCENT, top),
+        "EM efficiency (%)",
+    );
+    let levels: Vec<f64> = EM_CONTOURS_PERCENT
+        .into_iter()
+        .filter(|&l| l < top - 0.5)
+        .collect();
+    let names: Vec<String> = levels.iter().map(|l| format!("{l:.0}")).collect();
+    let label = format!("efficiency contours {} %", names.join(", "));
+    for (k, &level) in levels.iter().enumerate() {
+        chart.segments(
+            &contour_inside(&speeds, &torques, &percent, level, &inside),
+            "#222222",
+            if k == 0 { &label } else { "" },
+        );
+    }
+    let envelope: Vec<(f64, f64)> = speeds
+        .iter()
+        .map(|&w| (w, motor.max_torque_nm(w * RPM_TO_RAD_S)))
+        .collect();
+    let below: Vec<(f64, f64)> = envelope.iter().map(|&(w, t)| (w, -t)).collect();
+    chart
+        .line(&envelope, "black", "EM envelope")
+        .line(&below, "black", "");
+    chart
+}
+
+/// The engine's BSFC, g/kWh, at a working point from its fuel map: fuel flow over brake
+/// power, `m_dot 3.6e6 / (T omega)`.
+pub fn bsfc_g_kwh(engine: &Engine, speed_rad_s: f64, torque_nm: f64) -> f64 {
+    engine.fuel_rate_g_s(speed_rad_s, torque_nm) * 3.6e6 / (torque_nm * speed_rad_s)
+}
+
+/// The engine's BSFC map under its full-load curve, from idle to its highest speed, with the
+/// cycle's engine working points `points` (rpm, N m).
+pub fn bsfc_map(engine: &Engine, points: &[(f64, f64)], title: &str) -> String {
+    let (lo, hi) = (
+        engine.idle_speed_rad_s / RPM_TO_RAD_S,
+        engine.max_speed_rad_s() / RPM_TO_RAD_S,
+    );
+    let peak_nm = engine.rated_points().1.1;
+    let t_low = BSFC_LOWEST_TORQUE_SHARE * peak_nm;
+    let (speeds, torques) = (nodes(lo, hi), nodes(0.0, peak_nm * 1.05));
+    let bsfc = |rpm: f64, t: f64| bsfc_g_kwh(engine, rpm * RPM_TO_RAD_S, t.max(t_low));
+    let inside =
+        |rpm: f64, t: f64| t >= t_low && t <= engine.max_torque_nm(rpm * RPM_TO_RAD_S) + 1e-9;
+    let heat = cells(&speeds, &torques, |w, t| inside(w, t).then(|| bsfc(w, t)));
+    let best = heat.iter().map(|c| c.4).fold(f64::INFINITY, f64::min);
+    let best = if best.is_finite() {
+        best.floor()
+    } else {
+        200.0
+    };
+    let mut chart = Chart::new(
+        title,
+        "engine speed (rpm)",
+        "engine torque (N m)",
+        (lo, hi),
+        (0.0, peak_nm * 1.05),
+    );
+    chart.heat(&heat, (best, best * BSFC_SCALE_HIGH), "BSFC (g/kWh)");
+    for (k, m) in BSFC_CONTOURS.into_iter().enumerate() {
+        let level = (best * m).round();
+        chart.segments(
+            &contour_inside(&speeds, &torques, &bsfc, level, &inside),
+            ["#000000", "#222222", "#444444", "#666666"][k],
+            if k == 0 {
+                "BSFC contours 5, 10, 25, 50 % above the best"
+            } else {
+                ""
+            },
+        );
+    }
+    let full_load: Vec<(f64, f64)> = speeds
+        .iter()
+        .map(|&w| (w, engine.max_torque_nm(w * RPM_TO_RAD_S)))
+        .collect();
+    chart.line(&full_load, "black", "full-load torque").scatter(
+        points,
+        PALETTE[1],
+        "engine working points",
+    );
+    chart.render()
+}

@@ -1,0 +1,154 @@
+//! Every figure the reports hold is readable without the source: both axes carry a label with
+//! a unit in parentheses, a figure whose colours carry a value has a colour bar with a labelled
+//! unit, no legend entry is empty and no number is NaN or infinite. Checked on the SVG text of
+//! `capacity`, `power` and `simulate` runs on the shipped vehicles.
+
+use std::path::Path;
+
+/// The figures in which colour carries a value (heat maps), by file name.
+const COLOURED: [&str; 5] = [
+    "fig10_em_working_points.svg",
+    "fig13_braking_distribution.svg",
+    "fig16_recovery_map.svg",
+    "em_efficiency_map.svg",
+    "engine_bsfc_map.svg",
+];
+
+/// The texts of the `<text class="{class}" ...>` elements of an SVG document.
+fn texts_of(svg: &str, class: &str) -> Vec<String> {
+    let open = format!("<text class=\"{class}\"");
+    svg.match_indices(&open)
+        .map(|(at, _)| {
+            let rest = &svg[at..];
+            let start = rest.find('>').unwrap() + 1;
+            let end = rest.find("</text>").unwrap();
+            rest[start..end].to_string()
+        })
+        .collect()
+}
+
+/// A label names a quantity and its unit: some words, then a unit in parentheses.
+fn has_unit(label: &str) -> bool {
+    let (Some(open), Some(close)) = (label.rfind('('), label.rfind(')')) else {
+        return false;
+    };
+    open > 1 && close > open + 1
+}
+
+/// The `.svg` files of a report, by name, sorted.
+fn figures(dir: &Path) -> Vec<(String, String)> {
+    let mut out: Vec<(String, String)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap())
+        .filter(|e| e.path().extension().is_some_and(|x| x == "svg"))
+        .map(|e| {
+            let name = e.file_name().to_string_lossy().into_owned();
+            (name, std::fs::read_to_string(e.path()).unwrap())
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+/// Checks one figure; returns what is wrong with it.
+fn defects(name: &str, svg: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let x = texts_of(svg, "x-label");
+    if x.is_empty() || !x.iter().all(|l| has_unit(l)) {
+        out.push(format!("{name}: x axis labels {x:?}"));
+    }
+    if name == "energy_flow.svg" {
+        if texts_of(svg, "bar-label")
+            .iter()
+            .any(|l| l.trim().is_empty())
+        {
+            out.push(format!("{name}: an empty bar label"));
+        }
+    } else {
+        let y = texts_of(svg, "y-label");
+        if y.len() != x.len() || !y.iter().all(|l| has_unit(l)) {
+            out.push(format!(
+                "{name}: y axis labels {y:?} for {} panels",
+                x.len()
+            ));
+        }
+    }
+    if COLOURED.contains(&name) {
+        let bar = texts_of(svg, "colour-bar-label");
+        if !svg.contains("<g class=\"colour-bar\">") || bar.len() != 1 || !has_unit(&bar[0]) {
+            out.push(format!("{name}: colour bar labels {bar:?}"));
+        }
+    }
+    if texts_of(svg, "legend").iter().any(|l| l.trim().is_empty()) {
+        out.push(format!("{name}: an empty legend entry"));
+    }
+    let mut words = svg.split(|c: char| !(c.is_ascii_alphanumeric() || c == '.' || c == '-'));
+    if words.any(|w| matches!(w, "NaN" | "inf" | "-inf")) {
+        out.push(format!("{name}: a non-finite number"));
+    }
+    out
+}
+
+#[test]
+fn every_figure_has_labelled_axes_colour_bars_and_no_empty_legend() {
+    let runs: [(&str, &str, &[&str], &[&str]); 3] = [
+        (
+            "capacity",
+            "p2_phev",
+            &[],
+            &[
+                "fig10_em_working_points.svg",
+                "fig11_soc_speed.svg",
+                "fig12_capacity_sweep.svg",
+            ],
+        ),
+        (
+            "power",
+            "p2_mhev",
+            &[],
+            &[
+                "em_efficiency_map.svg",
+                "engine_bsfc_map.svg",
+                "fig13_braking_distribution.svg",
+                "fig14_braking_points.svg",
+                "fig16_recovery_map.svg",
+                "fig18_validation.svg",
+                "fig19_soc.svg",
+            ],
+        ),
+        (
+            "simulate",
+            "p2_mhev",
+            &["--tune-cs"],
+            &[
+                "em_efficiency_map.svg",
+                "energy_flow.svg",
+                "engine_bsfc_map.svg",
+            ],
+        ),
+    ];
+    let mut wrong = Vec::new();
+    for (command, stem, extra, expected) in runs {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        crate::run_report(command, stem, &out, extra, "2");
+        let figs = figures(&out);
+        let names: Vec<&str> = figs.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(names, expected, "{command}");
+        for (name, svg) in &figs {
+            wrong.extend(defects(name, svg));
+        }
+    }
+    assert!(wrong.is_empty(), "{wrong:#?}");
+}
+
+#[test]
+fn the_checks_catch_what_they_look_for() {
+    // a figure without units, with an empty legend entry and a heat map without its bar
+    let svg = "<text class=\"x-label\">speed</text><text class=\"y-label\">torque (N m)</text>\
+               <text class=\"legend\" x=\"1\"> </text><circle cx=\"NaN\"/>";
+    let found = defects("fig16_recovery_map.svg", svg);
+    assert_eq!(found.len(), 4, "{found:?}");
+    assert!(has_unit("EM speed (rpm)") && has_unit("UF(R_CDA) (-)"));
+    assert!(!has_unit("(rpm)") && !has_unit("speed ()") && !has_unit("speed"));
+}
