@@ -47,18 +47,18 @@ fn nodes(lo: f64, hi: f64) -> Vec<f64> {
         .collect()
 }
 
-/// Heat cells of `value` (rpm, N m) on the grid's cells where it is given and finite at the
-/// centre.
+/// Heat cells of `value` (rpm, N m) on the grid's cells where it is finite at the centre (the
+/// chart clips them to the map's outline).
 fn cells(
     speeds_rpm: &[f64],
     torques_nm: &[f64],
-    value: impl Fn(f64, f64) -> Option<f64>,
+    value: impl Fn(f64, f64) -> f64,
 ) -> Vec<(f64, f64, f64, f64, f64)> {
     let mut out = Vec::new();
     for w in speeds_rpm.windows(2) {
         for t in torques_nm.windows(2) {
             let v = value((w[0] + w[1]) / 2.0, (t[0] + t[1]) / 2.0);
-            if let Some(v) = v.filter(|v| v.is_finite()) {
+            if v.is_finite() {
                 out.push((w[0], w[1], t[0], t[1], v));
             }
         }
@@ -94,6 +94,12 @@ pub fn em_map(motor: &Motor, title: &str) -> Chart {
     let percent = |rpm: f64, t: f64| 100.0 * motor.efficiency(rpm * RPM_TO_RAD_S, t);
     let inside = |rpm: f64, t: f64| t.abs() <= motor.max_torque_nm(rpm * RPM_TO_RAD_S) + 1e-9;
     let top = (100.0 * motor.max_efficiency()).ceil();
+    let envelope: Vec<(f64, f64)> = speeds
+        .iter()
+        .map(|&w| (w, motor.max_torque_nm(w * RPM_TO_RAD_S)))
+        .collect();
+    let below: Vec<(f64, f64)> = envelope.iter().map(|&(w, t)| (w, -t)).collect();
+    let outline: Vec<(f64, f64)> = envelope.iter().chain(below.iter().rev()).copied().collect();
     let mut chart = Chart::new(
         title,
         "EM speed (rpm)",
@@ -101,12 +107,11 @@ pub fn em_map(motor: &Motor, title: &str) -> Chart {
         (0.0, rpm_max),
         (-t_max, t_max),
     );
-    chart.heat(
-        &cells(&speeds, &torques, |w, t| {
-            inside(w, t).then(|| percent(w, t))
-        }),
+    chart.heat_within(
+        &cells(&speeds, &torques, percent),
         (EM_SCALE_LOW_PERCENT, top),
         "EM efficiency (%)",
+        &outline,
     );
     let levels: Vec<f64> = EM_CONTOURS_PERCENT
         .into_iter()
@@ -121,11 +126,6 @@ pub fn em_map(motor: &Motor, title: &str) -> Chart {
             if k == 0 { &label } else { "" },
         );
     }
-    let envelope: Vec<(f64, f64)> = speeds
-        .iter()
-        .map(|&w| (w, motor.max_torque_nm(w * RPM_TO_RAD_S)))
-        .collect();
-    let below: Vec<(f64, f64)> = envelope.iter().map(|&(w, t)| (w, -t)).collect();
     chart
         .line(&envelope, "black", "EM envelope")
         .line(&below, "black", "");
@@ -151,8 +151,22 @@ pub fn bsfc_map(engine: &Engine, points: &[(f64, f64)], title: &str) -> String {
     let bsfc = |rpm: f64, t: f64| bsfc_g_kwh(engine, rpm * RPM_TO_RAD_S, t.max(t_low));
     let inside =
         |rpm: f64, t: f64| t >= t_low && t <= engine.max_torque_nm(rpm * RPM_TO_RAD_S) + 1e-9;
-    let heat = cells(&speeds, &torques, |w, t| inside(w, t).then(|| bsfc(w, t)));
-    let best = heat.iter().map(|c| c.4).fold(f64::INFINITY, f64::min);
+    let heat = cells(&speeds, &torques, bsfc);
+    let full_load: Vec<(f64, f64)> = speeds
+        .iter()
+        .map(|&w| (w, engine.max_torque_nm(w * RPM_TO_RAD_S)))
+        .collect();
+    let outline: Vec<(f64, f64)> = full_load
+        .iter()
+        .copied()
+        .chain([(hi, t_low), (lo, t_low)])
+        .collect();
+    let best = heat
+        .iter()
+        .filter(|c| inside((c.0 + c.1) / 2.0, (c.2 + c.3) / 2.0) && c.4 > 0.0)
+        .map(|c| c.4)
+        .fold(f64::INFINITY, f64::min);
+    // a fuel map without a positive, finite BSFC (a hostile one) still gets a scale
     let best = if best.is_finite() {
         best.floor()
     } else {
@@ -165,7 +179,12 @@ pub fn bsfc_map(engine: &Engine, points: &[(f64, f64)], title: &str) -> String {
         (lo, hi),
         (0.0, peak_nm * 1.05),
     );
-    chart.heat(&heat, (best, best * BSFC_SCALE_HIGH), "BSFC (g/kWh)");
+    chart.heat_within(
+        &heat,
+        (best, best * BSFC_SCALE_HIGH),
+        "BSFC (g/kWh)",
+        &outline,
+    );
     for (k, m) in BSFC_CONTOURS.into_iter().enumerate() {
         let level = (best * m).round();
         chart.segments(
@@ -178,14 +197,9 @@ pub fn bsfc_map(engine: &Engine, points: &[(f64, f64)], title: &str) -> String {
             },
         );
     }
-    let full_load: Vec<(f64, f64)> = speeds
-        .iter()
-        .map(|&w| (w, engine.max_torque_nm(w * RPM_TO_RAD_S)))
-        .collect();
-    chart.line(&full_load, "black", "full-load torque").scatter(
-        points,
-        PALETTE[1],
-        "engine working points",
-    );
+    chart.line(&full_load, "black", "full-load torque");
+    if !points.is_empty() {
+        chart.scatter(points, PALETTE[1], "engine working points");
+    }
     chart.render()
 }

@@ -15,11 +15,21 @@ use crate::vehicle::Vehicle;
 pub fn files(sim: &Simulation, cycle: &Cycle, vehicle: &Vehicle) -> Vec<(&'static str, Vec<u8>)> {
     let records = &sim.run.records;
     let how = format!("{}, {}", cycle.name, sim.input.ems);
-    let mut em = em_map(
-        &vehicle.drive.motor,
-        &format!("EM working points on its efficiency map ({how})"),
-    );
-    em.scatter(&em_points(records), PALETTE[1], "EM working points");
+    let em_at = em_points(records);
+    let mut em = if em_at.is_empty() {
+        em_map(
+            &vehicle.drive.motor,
+            &format!("EM efficiency map ({how}: the EM gives no torque)"),
+        )
+    } else {
+        em_map(
+            &vehicle.drive.motor,
+            &format!("EM working points on its efficiency map ({how})"),
+        )
+    };
+    if !em_at.is_empty() {
+        em.scatter(&em_at, PALETTE[1], "EM working points");
+    }
     let bsfc = bsfc_map(
         &vehicle.engine,
         &engine_points(records),

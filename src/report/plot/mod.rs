@@ -100,16 +100,22 @@ impl Chart {
         }
     }
 
-    /// A polyline through the points (no legend entry when `label` is empty).
-    pub fn line(&mut self, points: &[(f64, f64)], colour: &str, label: &str) -> &mut Self {
+    /// The finite points in plot pixels, as an SVG `points` list.
+    fn pixels(&self, points: &[(f64, f64)]) -> String {
         let d: Vec<String> = points
             .iter()
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
             .map(|&(x, y)| format!("{:.2},{:.2}", self.px(x), self.py(y)))
             .collect();
+        d.join(" ")
+    }
+
+    /// A polyline through the points (no legend entry when `label` is empty).
+    pub fn line(&mut self, points: &[(f64, f64)], colour: &str, label: &str) -> &mut Self {
         let _ = writeln!(
             self.body,
             r#"<polyline fill="none" stroke="{colour}" stroke-width="1.8" points="{}"/>"#,
-            d.join(" ")
+            self.pixels(points)
         );
         self.legend_entry(label, colour, Swatch::Line);
         self
@@ -180,8 +186,28 @@ impl Chart {
         range: (f64, f64),
         label: &str,
     ) -> &mut Self {
+        self.heat_within(cells, range, label, &[])
+    }
+
+    /// As [`Chart::heat`], the cells clipped to the polygon `outline` (data units) as well, e.g.
+    /// a map to its envelope; an empty outline clips to the plot area only. One outlined heat
+    /// map per figure (the clip path's id is fixed).
+    pub fn heat_within(
+        &mut self,
+        cells: &[(f64, f64, f64, f64, f64)],
+        range: (f64, f64),
+        label: &str,
+        outline: &[(f64, f64)],
+    ) -> &mut Self {
         let range = drawable(range);
         let span = range.1 - range.0;
+        if !outline.is_empty() {
+            let _ = writeln!(
+                self.body,
+                r#"<clipPath id="outline"><polygon points="{}"/></clipPath><g clip-path="url(#outline)">"#,
+                self.pixels(outline)
+            );
+        }
         for &(x0, x1, y0, y1, v) in cells.iter().filter(|c| c.4.is_finite()) {
             // a hair of overlap so that neighbouring cells leave no seam
             let _ = writeln!(
@@ -193,6 +219,9 @@ impl Chart {
                 self.py(y0) - self.py(y1) + 0.4,
                 colour::shade((v - range.0) / span)
             );
+        }
+        if !outline.is_empty() {
+            self.body.push_str("</g>\n");
         }
         self.colour_bar = Some((label.into(), range));
         self
