@@ -96,11 +96,7 @@ fn fig_by_curve(rows: &[CapacityRow], curves: &[CurveResult], target_g_km: f64) 
         (0.0, x_max),
         (0.0, y_max),
     );
-    chart.line(
-        &[(0.0, target_g_km), (x_max, target_g_km)],
-        "black",
-        &format!("target {target_g_km} g/km"),
-    );
+    chart.hline(target_g_km, "black", &format!("target {target_g_km} g/km"));
     for (k, c) in curves.iter().enumerate() {
         let colour = PALETTE[k % PALETTE.len()];
         let line: Vec<(f64, f64)> = rows
@@ -108,12 +104,12 @@ fn fig_by_curve(rows: &[CapacityRow], curves: &[CurveResult], target_g_km: f64) 
             .zip(&c.sweep_co2_weighted_g_km)
             .map(|(r, &co2)| (r.capacity_kwh, co2))
             .collect();
-        chart.line(&line, colour, &c.utility_factor);
+        chart.line_marked(&line, colour, &c.utility_factor);
         if let (Some(kwh), Some(co2)) = (c.capacity_kwh, c.co2_weighted_g_km) {
-            chart.scatter(
-                &[(kwh, co2)],
+            chart.marker(
+                (kwh, co2),
                 colour,
-                &format!("{}: sized", c.utility_factor),
+                &format!("{}: sized {kwh:.2} kWh", c.utility_factor),
             );
         }
     }

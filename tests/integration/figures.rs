@@ -95,11 +95,12 @@ fn every_figure_has_labelled_axes_colour_bars_and_no_empty_legend() {
         (
             "capacity",
             "p2_phev",
-            &[],
+            &["--utility-factor", "eu-2017,eu-6e-bis"],
             &[
                 "fig10_em_working_points.svg",
                 "fig11_soc_speed.svg",
                 "fig12_capacity_sweep.svg",
+                "fig_co2_by_utility_factor.svg",
             ],
         ),
         (
