@@ -203,3 +203,56 @@ pub fn bsfc_map(engine: &Engine, points: &[(f64, f64)], title: &str) -> String {
     }
     chart.render()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::powertrain::engine::Fuel;
+    use crate::table::{Table1, Table2};
+
+    fn engine() -> Engine {
+        Engine {
+            idle_speed_rad_s: 80.0,
+            full_load_nm: Table1::new(vec![100.0, 400.0], vec![200.0, 300.0]).unwrap(),
+            motoring_nm: Table1::new(vec![100.0, 400.0], vec![-20.0, -50.0]).unwrap(),
+            fuel_map_g_s: Table2::new(
+                vec![100.0, 400.0],
+                vec![10.0, 300.0],
+                &[vec![0.3, 2.0], vec![1.0, 8.0]],
+            )
+            .unwrap(),
+            fuel: Fuel {
+                density_kg_l: 0.832,
+                lower_heating_value_j_kg: 43e6,
+                co2_g_l: 2640.0,
+            },
+        }
+    }
+
+    #[test]
+    fn bsfc_is_fuel_flow_over_brake_power() {
+        // at the node (400 rad/s, 300 N m): 8 g/s over 120 kW = 8 * 3600 / 120 = 240 g/kWh
+        let b = bsfc_g_kwh(&engine(), 400.0, 300.0);
+        assert!((b - 240.0).abs() < 1e-9, "{b}");
+        // at (100 rad/s, 10 N m): 0.3 g/s over 1 kW = 1080 g/kWh
+        let b = bsfc_g_kwh(&engine(), 100.0, 10.0);
+        assert!((b - 1080.0).abs() < 1e-9, "{b}");
+    }
+
+    #[test]
+    fn the_bsfc_map_scale_starts_at_the_best_point_under_full_load() {
+        // the lowest BSFC under the curve is near full load and top speed, 240 g/kWh at the node
+        // (see above), a little more at the nearest cell centre: the colour bar runs from
+        // 240-250 to twice that, ticks 250 to 450 by 50
+        let svg = bsfc_map(&engine(), &[], "t");
+        assert!(svg.contains(">BSFC (g/kWh)</text>"));
+        let bar = &svg[svg.find("<g class=\"colour-bar\">").unwrap()..];
+        let ticks: Vec<&str> = bar
+            .split("font-size=\"11\">")
+            .skip(1)
+            .map(|t| &t[..t.find('<').unwrap()])
+            .collect();
+        assert_eq!(ticks, ["250", "300", "350", "400", "450"]);
+        assert!(!svg.contains("engine working points"));
+    }
+}

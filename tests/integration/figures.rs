@@ -153,3 +153,40 @@ fn the_checks_catch_what_they_look_for() {
     assert!(has_unit("EM speed (rpm)") && has_unit("UF(R_CDA) (-)"));
     assert!(!has_unit("(rpm)") && !has_unit("speed ()") && !has_unit("speed"));
 }
+
+#[test]
+fn the_energy_flow_bars_are_the_summary_losses() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let summary = crate::run_report("simulate", "p2_mhev", &out, &["--tune-cs"], "2");
+    let svg = std::fs::read_to_string(out.join("energy_flow.svg")).unwrap();
+    let bar = |label: &str| -> f64 {
+        let at = svg.find(&format!(">{label}</text>")).unwrap();
+        let rest = &svg[at..];
+        let value = rest.find("font-size=\"11\">").unwrap() + "font-size=\"11\">".len();
+        let end = rest[value..].find(" kWh<").unwrap();
+        rest[value..value + end].parse().unwrap()
+    };
+    let losses = summary["cycle"]["losses_kwh"].as_table().unwrap();
+    let kwh = |key: &str| losses[key].as_float().unwrap();
+    for (label, key) in [
+        ("engine losses", "engine"),
+        ("torque converter", "torque_converter"),
+        ("driveline (gearbox, axle)", "driveline"),
+        ("EM and inverter", "motor"),
+        ("battery (internal resistance)", "battery"),
+        ("friction brakes", "friction_brakes"),
+        ("auxiliaries", "auxiliaries"),
+        ("auxiliary supply", "auxiliary_supply"),
+    ] {
+        // printed to 3 decimals
+        assert!(
+            (bar(label) - kwh(key)).abs() <= 0.0005,
+            "{label}: {} vs {}",
+            bar(label),
+            kwh(key)
+        );
+    }
+    // the MHEV's engine is the largest loss on the WLTC (about 12 kWh of about 19 kWh of fuel)
+    assert!(bar("engine losses") > 0.5 * bar("fuel energy (LHV)"));
+}
