@@ -329,11 +329,13 @@ fn fig16(map: &RecoveryMap, p0_w: f64, w0: f64) -> String {
         (0.0, 100.0),
         "recovered share of braking energy (%)",
     );
-    for (k, level) in [0.5, 0.7, 0.8, 0.9, 0.95].into_iter().enumerate() {
+    // contour colours that stand out on the blue scale (the chosen EM is the red marker)
+    let colours = ["#000000", "#8c564b", "#ff7f0e", "#e377c2", "#ffd700"];
+    for (level, colour) in [0.5, 0.7, 0.8, 0.9, 0.95].into_iter().zip(colours) {
         chart.segments(
             &contour(&x, &y, &z, level),
-            PALETTE[(k + 1) % PALETTE.len()],
-            &format!("{:.0} %", 100.0 * level),
+            colour,
+            &format!("{:.0} % contour", 100.0 * level),
         );
     }
     chart.marker(

@@ -232,7 +232,7 @@ impl Chart {
         for &((x0, y0), (x1, y1)) in segments {
             let _ = writeln!(
                 self.body,
-                r#"<line x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}" stroke="{colour}" stroke-width="1.4"/>"#,
+                r#"<line x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}" stroke="{colour}" stroke-width="2"/>"#,
                 self.px(x0),
                 self.py(y0),
                 self.px(x1),
