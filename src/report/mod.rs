@@ -5,7 +5,9 @@
 pub mod capacity;
 pub mod csv;
 pub mod cycle_info;
+pub mod energy_flow;
 pub mod finite;
+pub mod maps;
 pub mod out_dir;
 pub mod plot;
 pub mod power;

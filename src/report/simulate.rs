@@ -1,18 +1,51 @@
 //! The simulation's report: its trace, the DP's SoC figure and its text summary.
 
+use super::energy_flow::energy_flow;
+use super::maps::{bsfc_map, em_map, em_points, engine_points};
 use super::plot::{Chart, PALETTE};
 use super::summary::{PhaseSummary, SpanSummary};
 use super::trace::trace_csv;
 use crate::cycle::Cycle;
 use crate::sim::StepRecord;
 use crate::sizing::simulate::Simulation;
+use crate::vehicle::Vehicle;
 
-/// A report's files besides the summary, by name, in the order they are written.
-pub fn files(sim: &Simulation, cycle: &Cycle) -> Vec<(&'static str, Vec<u8>)> {
-    let mut files = vec![("trace.csv", trace_csv(cycle, [sim.run.records.as_slice()]))];
+/// A report's files besides the summary, by name, in the order they are written: the trace,
+/// the engine's BSFC map and the EM's efficiency map with the run's working points, and where
+/// the run's energy went; with the DP, the SoC of its replay beside the tuned ECMS.
+pub fn files(sim: &Simulation, cycle: &Cycle, vehicle: &Vehicle) -> Vec<(&'static str, Vec<u8>)> {
+    let records = &sim.run.records;
+    let how = format!("{}, {}", cycle.name, sim.input.ems);
+    let em_at = em_points(records);
+    let mut em = if em_at.is_empty() {
+        em_map(
+            &vehicle.drive.motor,
+            &format!("EM efficiency map ({how}: the EM gives no torque)"),
+        )
+    } else {
+        em_map(
+            &vehicle.drive.motor,
+            &format!("EM working points on its efficiency map ({how})"),
+        )
+    };
+    if !em_at.is_empty() {
+        em.scatter(&em_at, PALETTE[1], "EM working points");
+    }
+    let bsfc = bsfc_map(
+        &vehicle.engine,
+        &engine_points(records),
+        &format!("Engine working points on its BSFC map ({how})"),
+    );
+    let flow = energy_flow(&sim.run.totals, &format!("Energy flow ({how})"));
+    let mut files = vec![
+        ("trace.csv", trace_csv(cycle, [records.as_slice()])),
+        ("engine_bsfc_map.svg", bsfc.into_bytes()),
+        ("em_efficiency_map.svg", em.render().into_bytes()),
+        ("energy_flow.svg", flow.into_bytes()),
+    ];
     if sim.dp.is_some() {
         let ecms = sim.ecms_reference.as_ref().map(|r| r.records.as_slice());
-        files.push(("soc.svg", soc_figure(&sim.run.records, ecms).into_bytes()));
+        files.push(("soc.svg", soc_figure(records, ecms).into_bytes()));
     }
     files
 }

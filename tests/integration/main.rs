@@ -6,6 +6,7 @@ mod cd_cs_ground;
 mod charge_sustaining;
 mod cycles;
 mod dp;
+mod figures;
 mod flags;
 mod fuel_map_csv;
 mod golden;
