@@ -27,7 +27,8 @@ pub fn bars(title: &str, x_label: &str, items: &[Bar], (decimals, unit): (usize,
     let top = 44.0;
     let plot_h = items.len() as f64 * (BAR_H + GAP) + GAP;
     let (w, h) = (left + PLOT_W + 110.0, top + plot_h + 50.0);
-    let x_max = items.iter().map(|b| b.value).fold(0.0, f64::max).max(1e-9) * 1.05;
+    // Room right of the longest bar for its value label.
+    let x_max = items.iter().map(|b| b.value).fold(0.0, f64::max).max(1e-9) * 1.2;
     let px = |v: f64| left + v.max(0.0) / x_max * PLOT_W;
     let mut s = svg_open(w, h);
     let _ = writeln!(
@@ -99,9 +100,9 @@ mod tests {
             },
         ];
         let s = bars("t", "energy (kWh)", &items, (2, "kWh"));
-        // the largest bar spans 1 / 1.05 of the plot width
-        assert!(s.contains(&format!("width=\"{:.2}\"", PLOT_W / 1.05)));
-        assert!(s.contains(&format!("width=\"{:.2}\"", PLOT_W / 2.1)));
+        // the largest bar spans 1 / 1.2 of the plot width (room for its label), the other half
+        assert!(s.contains(&format!("width=\"{:.2}\"", PLOT_W / 1.2)));
+        assert!(s.contains(&format!("width=\"{:.2}\"", PLOT_W / 2.4)));
         assert!(s.contains(">2.00 kWh</text>") && s.contains(">energy (kWh)</text>"));
     }
 }
