@@ -114,28 +114,35 @@ impl Engine {
     }
 }
 
+/// A small engine with round numbers for unit tests: a 2 x 2 map on 100-400 rad/s and
+/// 10-300 N m, full load 200-300 N m.
+#[cfg(test)]
+pub(crate) fn test_engine() -> Engine {
+    Engine {
+        idle_speed_rad_s: 80.0,
+        full_load_nm: Table1::new(vec![100.0, 400.0], vec![200.0, 300.0]).unwrap(),
+        motoring_nm: Table1::new(vec![100.0, 400.0], vec![-20.0, -50.0]).unwrap(),
+        fuel_map_g_s: Table2::new(
+            vec![100.0, 400.0],
+            vec![10.0, 300.0],
+            &[vec![0.3, 2.0], vec![1.0, 8.0]],
+        )
+        .unwrap(),
+        fuel: Fuel {
+            density_kg_l: 0.832,
+            lower_heating_value_j_kg: 43e6,
+            co2_g_l: 2640.0,
+        },
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
 
     fn engine() -> Engine {
-        Engine {
-            idle_speed_rad_s: 80.0,
-            full_load_nm: Table1::new(vec![100.0, 400.0], vec![200.0, 300.0]).unwrap(),
-            motoring_nm: Table1::new(vec![100.0, 400.0], vec![-20.0, -50.0]).unwrap(),
-            fuel_map_g_s: Table2::new(
-                vec![100.0, 400.0],
-                vec![10.0, 300.0],
-                &[vec![0.3, 2.0], vec![1.0, 8.0]],
-            )
-            .unwrap(),
-            fuel: Fuel {
-                density_kg_l: 0.832,
-                lower_heating_value_j_kg: 43e6,
-                co2_g_l: 2640.0,
-            },
-        }
+        test_engine()
     }
 
     #[test]

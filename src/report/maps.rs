@@ -207,26 +207,9 @@ pub fn bsfc_map(engine: &Engine, points: &[(f64, f64)], title: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::powertrain::engine::Fuel;
-    use crate::table::{Table1, Table2};
 
     fn engine() -> Engine {
-        Engine {
-            idle_speed_rad_s: 80.0,
-            full_load_nm: Table1::new(vec![100.0, 400.0], vec![200.0, 300.0]).unwrap(),
-            motoring_nm: Table1::new(vec![100.0, 400.0], vec![-20.0, -50.0]).unwrap(),
-            fuel_map_g_s: Table2::new(
-                vec![100.0, 400.0],
-                vec![10.0, 300.0],
-                &[vec![0.3, 2.0], vec![1.0, 8.0]],
-            )
-            .unwrap(),
-            fuel: Fuel {
-                density_kg_l: 0.832,
-                lower_heating_value_j_kg: 43e6,
-                co2_g_l: 2640.0,
-            },
-        }
+        crate::powertrain::engine::test_engine()
     }
 
     #[test]
