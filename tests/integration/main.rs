@@ -72,7 +72,39 @@ pub fn shipped_vehicle(stem: &str) -> std::path::PathBuf {
     repo_root().join(format!("vehicles/{stem}.toml"))
 }
 
-/// Runs `hevsize <command> --vehicle vehicles/<stem>.toml --out <out> <extra>` with a thread
+/// Runs `hevsize <args> --vehicle <spec> --out <out>`; it must succeed. Returns the parsed
+/// `summary.toml`.
+pub fn run_summary(args: &[&str], spec: &std::path::Path, out: &std::path::Path) -> toml::Table {
+    summary_of(
+        assert_cmd::Command::cargo_bin("hevsize")
+            .unwrap()
+            .args(args),
+        spec,
+        out,
+    )
+}
+
+/// Runs `command` with `--vehicle <spec> --out <out>` added; it must succeed. Returns the parsed
+/// `summary.toml`.
+fn summary_of(
+    command: &mut assert_cmd::Command,
+    spec: &std::path::Path,
+    out: &std::path::Path,
+) -> toml::Table {
+    command
+        .arg("--vehicle")
+        .arg(spec)
+        .arg("--out")
+        .arg(out)
+        .assert()
+        .success();
+    std::fs::read_to_string(out.join("summary.toml"))
+        .unwrap()
+        .parse()
+        .unwrap()
+}
+
+/// Runs `hevsize <command> <extra> --vehicle vehicles/<stem>.toml --out <out>` with a thread
 /// count; it must succeed. Returns the parsed `summary.toml`.
 pub fn run_report(
     command: &str,
@@ -81,21 +113,15 @@ pub fn run_report(
     extra: &[&str],
     threads: &str,
 ) -> toml::Table {
-    assert_cmd::Command::cargo_bin("hevsize")
-        .unwrap()
-        .env("RAYON_NUM_THREADS", threads)
-        .arg(command)
-        .arg("--vehicle")
-        .arg(shipped_vehicle(stem))
-        .arg("--out")
-        .arg(out)
-        .args(extra)
-        .assert()
-        .success();
-    std::fs::read_to_string(out.join("summary.toml"))
-        .unwrap()
-        .parse()
-        .unwrap()
+    summary_of(
+        assert_cmd::Command::cargo_bin("hevsize")
+            .unwrap()
+            .env("RAYON_NUM_THREADS", threads)
+            .arg(command)
+            .args(extra),
+        &shipped_vehicle(stem),
+        out,
+    )
 }
 
 /// The non-finite floats of a parsed report, each as `path = value`.

@@ -47,26 +47,32 @@ fn short_traction_steps(run: &Run, demand: &Demand) -> usize {
 
 const ECMS: Manager = Manager::Ecms(SPolicy::Constant(2.5));
 
+/// Runs `cycle` under ICE-only and ECMS with misses allowed and checks that the ECMS counts its
+/// misses as the conventional vehicle does: ICE-only misses more than `ice_at_least` steps; the
+/// EM adds its torque to the engine's, so the hybrid misses fewer, but not many fewer (at least
+/// 80 %); every counted miss is a step that delivered less than asked, and no other; the energy
+/// balance closes.
+fn counts_like_the_conventional_vehicle(v: &Vehicle, cycle: &Cycle, ice_at_least: usize) {
+    let (ice, _) = run(v, cycle, Manager::IceOnly);
+    let (ecms, demand) = run(v, cycle, ECMS);
+    let (n_ice, n_ecms) = (ice.totals.trace_misses, ecms.totals.trace_misses);
+    assert!(n_ice > ice_at_least, "ICE-only counts {n_ice}");
+    assert!(
+        n_ecms <= n_ice && n_ecms as f64 >= 0.8 * n_ice as f64,
+        "ECMS counts {n_ecms}, ICE-only {n_ice}"
+    );
+    assert_eq!(n_ecms, short_traction_steps(&ecms, &demand));
+    let e = ecms.totals.energy_balance_error();
+    assert!(e.abs() < 1e-9, "energy balance error {e:e}");
+}
+
 #[test]
 fn a_vehicle_too_heavy_for_its_powertrain_counts_its_misses_under_ecms() {
     // Today's main: ICE-only counts 939 misses on the WLTC at 100 t, the ECMS 0 ("balanced").
     let mut v = mild_hybrid();
     v.body.mass_kg = 100_000.0;
     let cycle = Cycle::wltc_class3b();
-    let (ice, _) = run(&v, &cycle, Manager::IceOnly);
-    let (ecms, demand) = run(&v, &cycle, ECMS);
-    let (n_ice, n_ecms) = (ice.totals.trace_misses, ecms.totals.trace_misses);
-    assert!(n_ice > 500, "ICE-only counts {n_ice}");
-    // The EM adds its torque to the engine's, so the hybrid misses fewer steps, but not many
-    // fewer: a 100 t vehicle is beyond both.
-    assert!(
-        n_ecms <= n_ice && n_ecms as f64 >= 0.8 * n_ice as f64,
-        "ECMS counts {n_ecms}, ICE-only {n_ice}"
-    );
-    // every counted miss is a step that delivered less than asked, and no other
-    assert_eq!(n_ecms, short_traction_steps(&ecms, &demand));
-    let e = ecms.totals.energy_balance_error();
-    assert!(e.abs() < 1e-9, "energy balance error {e:e}");
+    counts_like_the_conventional_vehicle(&v, &cycle, 500);
 }
 
 #[test]
@@ -79,16 +85,5 @@ fn a_cycle_beyond_every_engine_speed_counts_misses_under_ecms_too() {
         csv.push_str(&format!("{t},{v},Fast\n"));
     }
     let cycle = Cycle::parse_csv("fast", &csv).unwrap();
-    let v = mild_hybrid();
-    let (ice, _) = run(&v, &cycle, Manager::IceOnly);
-    let (ecms, demand) = run(&v, &cycle, ECMS);
-    let (n_ice, n_ecms) = (ice.totals.trace_misses, ecms.totals.trace_misses);
-    assert!(n_ice > 100, "ICE-only counts {n_ice}");
-    assert!(
-        n_ecms <= n_ice && n_ecms as f64 >= 0.8 * n_ice as f64,
-        "ECMS counts {n_ecms}, ICE-only {n_ice}"
-    );
-    assert_eq!(n_ecms, short_traction_steps(&ecms, &demand));
-    let e = ecms.totals.energy_balance_error();
-    assert!(e.abs() < 1e-9, "energy balance error {e:e}");
+    counts_like_the_conventional_vehicle(&mild_hybrid(), &cycle, 100);
 }

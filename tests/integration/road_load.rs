@@ -72,23 +72,6 @@ fn coefficient_form(stem: &str, dir: &Path, test_mass_kg: Option<f64>) -> std::p
     path
 }
 
-/// Runs `hevsize <args> --vehicle <spec> --out <out>`; returns its summary.
-fn run(args: &[&str], spec: &Path, out: &Path) -> toml::Table {
-    Command::cargo_bin("hevsize")
-        .unwrap()
-        .args(args)
-        .arg("--vehicle")
-        .arg(spec)
-        .arg("--out")
-        .arg(out)
-        .assert()
-        .success();
-    std::fs::read_to_string(out.join("summary.toml"))
-        .unwrap()
-        .parse()
-        .unwrap()
-}
-
 /// Every number of `a` within 1e-9 relative of `b`'s (the energy balance residues both below
 /// 1e-12), every other value equal, but for the input's file name and fingerprint; returns how
 /// many numbers were compared.
@@ -191,10 +174,10 @@ fn shipped_bodies_as_coefficients_give_the_same_results() {
             .entry((stem, args))
             .or_insert_with(|| {
                 let out = dir.path().join(format!("{k}_a"));
-                run(args, &crate::shipped_vehicle(stem), &out)
+                crate::run_summary(args, &crate::shipped_vehicle(stem), &out)
             })
             .clone();
-        let b = run(args, &converted, &dir.path().join(format!("{k}_b")));
+        let b = crate::run_summary(args, &converted, &dir.path().join(format!("{k}_b")));
         let keep = |t: toml::Table| -> toml::Value {
             toml::Value::Table(
                 t.into_iter()

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use super::{
     EXIT_INFEASIBLE, EXIT_INVALID, Failed, assert_says, entries, hevsize, mutate, mutate_text,
-    run_failing, workdir,
+    run_failing, run_failing_into, workdir,
 };
 
 /// 0 to 150 km/h in 5 s: 8.3 m/s2, beyond any road vehicle.
@@ -87,23 +87,7 @@ fn run_failing_over_report(dir: &Path, args: &[&str]) -> Failed {
     let out = dir.join("out");
     fs::create_dir(&out).unwrap();
     fs::write(out.join("summary.toml"), "earlier = true\n").unwrap();
-    let before = entries(dir);
-    let output = hevsize()
-        .args(args)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
-    assert!(
-        !output.status.success(),
-        "expected a failure: {args:?}\nstderr:\n{stderr}"
-    );
-    assert_eq!(
-        entries(dir),
-        before,
-        "a failed run left files beside the out dir"
-    );
+    let failed = run_failing_into(dir, &out, args);
     assert_eq!(
         entries(&out),
         ["summary.toml"],
@@ -113,10 +97,7 @@ fn run_failing_over_report(dir: &Path, args: &[&str]) -> Failed {
         fs::read_to_string(out.join("summary.toml")).unwrap(),
         "earlier = true\n"
     );
-    Failed {
-        code: output.status.code().expect("exited, not killed"),
-        stderr,
-    }
+    failed
 }
 
 #[test]

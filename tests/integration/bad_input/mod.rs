@@ -103,27 +103,16 @@ struct Failed {
     stderr: String,
 }
 
-/// Runs `hevsize <args> --out <dir>/out` in `dir`'s context and checks that it failed without
-/// leaving a report (neither the out dir nor a staging directory beside it).
-fn run_failing(dir: &Path, args: &[&str]) -> Failed {
-    let out = dir.join("out");
+/// Runs `hevsize <args> --out <out>` and checks that it failed and left nothing new beside the
+/// out dir in `dir` (no staging directory, no backup).
+fn run_failing_into(dir: &Path, out: &Path, args: &[&str]) -> Failed {
     let before = entries(dir);
-    let output = hevsize()
-        .args(args)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let output = hevsize().args(args).arg("--out").arg(out).output().unwrap();
     let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
     assert!(
         !output.status.success(),
         "expected a failure: {args:?}\nstdout:\n{}\nstderr:\n{stderr}",
         String::from_utf8_lossy(&output.stdout)
-    );
-    assert!(
-        !out.exists(),
-        "a failed run created the out dir {}",
-        out.display()
     );
     assert_eq!(
         entries(dir),
@@ -132,6 +121,19 @@ fn run_failing(dir: &Path, args: &[&str]) -> Failed {
     );
     let code = output.status.code().expect("exited, not killed");
     Failed { code, stderr }
+}
+
+/// Runs `hevsize <args> --out <dir>/out` in `dir`'s context and checks that it failed without
+/// leaving a report (neither the out dir nor a staging directory beside it).
+fn run_failing(dir: &Path, args: &[&str]) -> Failed {
+    let out = dir.join("out");
+    let failed = run_failing_into(dir, &out, args);
+    assert!(
+        !out.exists(),
+        "a failed run created the out dir {}",
+        out.display()
+    );
+    failed
 }
 
 fn entries(dir: &Path) -> Vec<String> {
