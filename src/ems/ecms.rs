@@ -192,7 +192,7 @@ impl Ecms<'_> {
         }
         let engine = self.engine;
         let row = engine.fuel_map_g_s.row_at(w);
-        for split in candidates.engine_on(step, window) {
+        candidates.engine_on(step, window).for_each(|split| {
             let p_em = self.motor.electric_power_w(w, split.em_torque_nm);
             let fuel = engine.fuel_rate_on_row_g_s(row, w, split.engine_torque_nm);
             let cost =
@@ -201,7 +201,7 @@ impl Ecms<'_> {
             if best.would_take(cost) && candidates.battery_allows(ocv_v, soc, dt, p_em, window) {
                 best.offer(cost, split);
             }
-        }
+        });
         best.split()
     }
 }
