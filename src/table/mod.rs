@@ -4,6 +4,9 @@
 //! at the nearest end of that axis, so a result always lies within the table's values. Axes and
 //! value shapes are checked once, when a table is built.
 
+mod axis;
+
+use axis::Axis;
 use nalgebra::DMatrix;
 
 /// Why a table could not be built.
@@ -21,42 +24,11 @@ pub enum TableError {
     Shape { expected: usize, found: usize },
 }
 
-fn check_axis(axis: &[f64]) -> Result<(), TableError> {
-    if axis.len() < 2 {
-        return Err(TableError::TooShort(axis.len()));
-    }
-    if let Some(index) = axis.iter().position(|x| !x.is_finite()) {
-        return Err(TableError::NotFinite { index });
-    }
-    if let Some(index) = (1..axis.len()).find(|&i| axis[i] <= axis[i - 1]) {
-        return Err(TableError::NotIncreasing {
-            index,
-            value: axis[index],
-        });
-    }
-    Ok(())
-}
-
 fn check_values(values: &[f64]) -> Result<(), TableError> {
     match values.iter().position(|x| !x.is_finite()) {
         Some(index) => Err(TableError::NotFinite { index }),
         None => Ok(()),
     }
-}
-
-/// Position of `x` on `axis`: the lower node index and the weight of the upper node, in [0, 1].
-#[inline]
-pub fn locate(axis: &[f64], x: f64) -> (usize, f64) {
-    let last = axis.len() - 1;
-    if x <= axis[0] || x.is_nan() {
-        return (0, 0.0);
-    }
-    if x >= axis[last] {
-        return (last - 1, 1.0);
-    }
-    // partition_point: first node strictly above x; x lies in [axis[i], axis[i + 1]).
-    let i = axis.partition_point(|&a| a <= x) - 1;
-    (i, (x - axis[i]) / (axis[i + 1] - axis[i]))
 }
 
 /// `a + w (b - a)` for `w` in [0, 1]: exactly `a` and `b` at the ends and never outside them.
@@ -74,16 +46,16 @@ fn lerp(a: f64, b: f64, w: f64) -> f64 {
 /// y(x) by linear interpolation, clamped at both ends.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table1 {
-    x: Vec<f64>,
+    x: Axis,
     y: Vec<f64>,
 }
 
 impl Table1 {
     pub fn new(x: Vec<f64>, y: Vec<f64>) -> Result<Self, TableError> {
-        check_axis(&x)?;
-        if y.len() != x.len() {
+        let x = Axis::new(x)?;
+        if y.len() != x.nodes().len() {
             return Err(TableError::Shape {
-                expected: x.len(),
+                expected: x.nodes().len(),
                 found: y.len(),
             });
         }
@@ -92,7 +64,7 @@ impl Table1 {
     }
 
     pub fn x(&self) -> &[f64] {
-        &self.x
+        self.x.nodes()
     }
 
     pub fn y(&self) -> &[f64] {
@@ -101,7 +73,7 @@ impl Table1 {
 
     #[inline]
     pub fn eval(&self, x: f64) -> f64 {
-        let (i, w) = locate(&self.x, x);
+        let (i, w) = self.x.locate(x);
         lerp(self.y[i], self.y[i + 1], w)
     }
 
@@ -116,7 +88,7 @@ impl Table1 {
     /// The same curve with every axis point multiplied by `factor` (> 0).
     pub fn scaled_axis(&self, factor: f64) -> Self {
         Self {
-            x: self.x.iter().map(|v| v * factor).collect(),
+            x: self.x.scaled(factor),
             y: self.y.clone(),
         }
     }
@@ -126,41 +98,41 @@ impl Table1 {
 /// Rows follow `x`, columns follow `y`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table2 {
-    x: Vec<f64>,
-    y: Vec<f64>,
+    x: Axis,
+    y: Axis,
     z: DMatrix<f64>,
 }
 
 impl Table2 {
     /// `rows[i][j]` is the value at `(x[i], y[j])`.
     pub fn new(x: Vec<f64>, y: Vec<f64>, rows: &[Vec<f64>]) -> Result<Self, TableError> {
-        check_axis(&x)?;
-        check_axis(&y)?;
-        if rows.len() != x.len() {
+        let (x, y) = (Axis::new(x)?, Axis::new(y)?);
+        let (nx, ny) = (x.nodes().len(), y.nodes().len());
+        if rows.len() != nx {
             return Err(TableError::Shape {
-                expected: x.len(),
+                expected: nx,
                 found: rows.len(),
             });
         }
         for row in rows {
-            if row.len() != y.len() {
+            if row.len() != ny {
                 return Err(TableError::Shape {
-                    expected: y.len(),
+                    expected: ny,
                     found: row.len(),
                 });
             }
             check_values(row)?;
         }
-        let z = DMatrix::from_fn(x.len(), y.len(), |i, j| rows[i][j]);
+        let z = DMatrix::from_fn(nx, ny, |i, j| rows[i][j]);
         Ok(Self { x, y, z })
     }
 
     pub fn x(&self) -> &[f64] {
-        &self.x
+        self.x.nodes()
     }
 
     pub fn y(&self) -> &[f64] {
-        &self.y
+        self.y.nodes()
     }
 
     pub fn values(&self) -> &DMatrix<f64> {
@@ -175,13 +147,13 @@ impl Table2 {
     /// The interpolation weights along `x`, to evaluate many `y` at one `x` cheaply.
     #[inline]
     pub fn row_at(&self, x: f64) -> (usize, f64) {
-        locate(&self.x, x)
+        self.x.locate(x)
     }
 
     /// z at the `x` position given by [`Table2::row_at`] and at `y`.
     #[inline]
     pub fn eval_row(&self, (i, wx): (usize, f64), y: f64) -> f64 {
-        let (j, wy) = locate(&self.y, y);
+        let (j, wy) = self.y.locate(y);
         let z00 = self.z[(i, j)];
         let z01 = self.z[(i, j + 1)];
         let z10 = self.z[(i + 1, j)];
@@ -198,7 +170,7 @@ impl Table2 {
     pub fn scaled(&self, y_factor: f64, z_factor: f64) -> Self {
         Self {
             x: self.x.clone(),
-            y: self.y.iter().map(|v| v * y_factor).collect(),
+            y: self.y.scaled(y_factor),
             z: &self.z * z_factor,
         }
     }
