@@ -194,9 +194,15 @@ impl Ecms<'_> {
         let row = engine.fuel_map_g_s.row_at(w);
         candidates.engine_on(step, window).for_each(|split| {
             let p_em = self.motor.electric_power_w(w, split.em_torque_nm);
+            let electric_g_s = equivalent_fuel_rate_g_s(p_em, lhv, eta_max);
+            // A fuel flow is never negative (the spec checks the map's values), so a candidate
+            // whose electric part alone costs what the best does cannot win: its fuel map
+            // lookup is skipped, and the choice is the same.
+            if !best.would_take(s * electric_g_s) {
+                return;
+            }
             let fuel = engine.fuel_rate_on_row_g_s(row, w, split.engine_torque_nm);
-            let cost =
-                equivalent_consumption_g_s(fuel, s, equivalent_fuel_rate_g_s(p_em, lhv, eta_max));
+            let cost = equivalent_consumption_g_s(fuel, s, electric_g_s);
             // The battery check (eq. 7, a square root) only for a candidate that would win.
             if best.would_take(cost) && candidates.battery_allows(ocv_v, soc, dt, p_em, window) {
                 best.offer(cost, split);
