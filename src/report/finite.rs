@@ -15,6 +15,9 @@ pub struct NonFinite {
 /// The first non-finite number in a report file, by its extension (`.toml`, `.csv`, `.svg`;
 /// other files are not looked into).
 pub fn first_non_finite(file: &str, contents: &[u8]) -> Option<NonFinite> {
+    if !may_hold_non_finite(contents) {
+        return None;
+    }
     let text = String::from_utf8_lossy(contents);
     let found = |quantity: String, value: &str| NonFinite {
         file: file.to_string(),
@@ -28,6 +31,20 @@ pub fn first_non_finite(file: &str, contents: &[u8]) -> Option<NonFinite> {
         _ => return None,
     };
     Some(found(quantity, &value))
+}
+
+/// Whether the bytes hold `nan` or `inf` in any case: every text that parses to a non-finite
+/// number does, so a file without either is finite without being parsed (most report files, and
+/// a large figure in a fraction of the parse's time).
+fn may_hold_non_finite(contents: &[u8]) -> bool {
+    contents.iter().enumerate().any(|(k, &b)| {
+        let starts = |word: &[u8]| {
+            contents
+                .get(k..k + word.len())
+                .is_some_and(|w| w.eq_ignore_ascii_case(word))
+        };
+        matches!(b | 0x20, b'n' | b'i') && (starts(b"nan") || starts(b"inf"))
+    })
 }
 
 /// Whether a text is a number that is not finite (`NaN`, `inf`, `-inf`, as Rust and TOML write
@@ -118,6 +135,19 @@ mod tests {
             None
         );
         assert_eq!(first_non_finite("notes.txt", b"NaN"), None);
+    }
+
+    #[test]
+    fn only_texts_with_nan_or_inf_are_looked_into() {
+        assert!(!may_hold_non_finite(b"time_s,soc\n1,0.5\n2,1e308\n"));
+        for word in ["nan", "NaN", "-inf", "+Infinity", "INF", "x,iNf"] {
+            assert!(may_hold_non_finite(word.as_bytes()), "{word}");
+        }
+        // every spelling f64 parses as non-finite holds one of the two words
+        for token in ["nan", "NAN", "inf", "-inf", "+inf", "infinity", "-Infinity"] {
+            assert!(!token.parse::<f64>().unwrap().is_finite());
+            assert!(may_hold_non_finite(token.as_bytes()), "{token}");
+        }
     }
 
     #[test]
