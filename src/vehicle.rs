@@ -32,6 +32,9 @@ pub struct ElectricDrive {
     pub ecms: EcmsSettings,
     /// SoC at the start of a run unless told otherwise.
     pub soc_initial: f64,
+    /// Whether the battery is charged from the grid (WLTP: an off-vehicle chargeable, OVC,
+    /// hybrid), as the spec states it; `None` when the spec does not say.
+    pub grid_chargeable: Option<bool>,
 }
 
 #[derive(Debug, Clone, PartialEq)]

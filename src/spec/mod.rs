@@ -83,7 +83,8 @@ pub fn parse(path: &Path, text: &str) -> Result<Vehicle, SpecError> {
     vehicle::build(&ctx, spec)
 }
 
-/// A parser error at the field that holds it; at `ecms.s_policy`, the policies there are.
+/// A parser error at the field that holds it; at `ecms.s_policy`, the policies there are; at a
+/// yes-or-no field (`battery.grid_chargeable`), the two values there are.
 fn parser_error(ctx: &Ctx, e: &toml::de::Error) -> SpecError {
     let field = e.span().map(|s| ctx.path_at(s.start)).unwrap_or_default();
     let message = if field == "ecms.s_policy" {
@@ -94,6 +95,11 @@ fn parser_error(ctx: &Ctx, e: &toml::de::Error) -> SpecError {
                 SPolicySpec::NAMES
             ),
         }
+    } else if e.message().trim().ends_with("expected a boolean") {
+        format!(
+            "{}: valid are `true` and `false`, unquoted",
+            shorten_numbers(e.message().trim())
+        )
     } else {
         shorten_numbers(e.message().trim())
     };

@@ -140,6 +140,9 @@ pub(super) struct BatterySpec {
     pub(super) max_discharge_c_rate: f64,
     pub(super) max_charge_c_rate: f64,
     pub(super) specific_energy_wh_kg: f64,
+    /// Whether the pack is charged from the grid (WLTP: off-vehicle chargeable, OVC); `None`
+    /// when the spec does not say.
+    pub(super) grid_chargeable: Option<bool>,
 }
 
 #[derive(Debug, Deserialize)]

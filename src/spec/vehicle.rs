@@ -44,6 +44,7 @@ pub(super) fn build(c: &Ctx, s: SpecFile) -> Result<Vehicle, SpecError> {
             battery,
             ecms,
             soc_initial,
+            grid_chargeable: b.grid_chargeable,
         },
     };
     check_battery_can_drive_motor(c, &vehicle)?;

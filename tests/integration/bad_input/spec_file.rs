@@ -58,3 +58,16 @@ fn newer_schema_version() {
         "schema version 99 is not one this hevsize reads",
     ));
 }
+
+#[test]
+fn a_number_or_a_string_for_a_yes_or_no_field() {
+    // `battery.grid_chargeable` is a TOML boolean: the message says which two values are valid.
+    for to in ["grid_chargeable = 1", "grid_chargeable = \"yes\""] {
+        spec_case(SpecCase::new(
+            "grid_chargeable = false",
+            to,
+            "battery.grid_chargeable",
+            "expected a boolean: valid are `true` and `false`, unquoted",
+        ));
+    }
+}
