@@ -72,8 +72,27 @@ struct BatteryOut {
     mass_kg: f64,
     soc_min: f64,
     soc_max: f64,
+    /// Whether the spec says the pack is charged from the grid; `null` when it does not say.
+    grid_chargeable: Option<bool>,
     /// The smallest pack of whole strings with at least this capacity.
     whole_pack: PackDesign,
+}
+
+impl BatteryOut {
+    /// Grid charging in words, with what `capacity` makes of it.
+    fn grid_charging(&self) -> &'static str {
+        match self.grid_chargeable {
+            Some(true) => {
+                "charged from the grid (grid_chargeable = true): a plug-in, as the WLTP charge-depleting + charge-sustaining test of `capacity` assumes"
+            }
+            Some(false) => {
+                "not charged from the grid (grid_chargeable = false): `capacity` warns, `power` sizes it"
+            }
+            None => {
+                "grid charging not stated (no grid_chargeable): `capacity` assumes a charge from the grid, as the WLTP test does"
+            }
+        }
+    }
 }
 
 #[derive(Debug, Serialize)]
@@ -216,6 +235,7 @@ pub fn understood(file: &str, v: &Vehicle, cycle: Option<&Cycle>) -> Understood 
             mass_kg: b.mass_kg(),
             soc_min: b.soc_min,
             soc_max: b.soc_max,
+            grid_chargeable: v.drive.grid_chargeable,
             whole_pack: design_pack(
                 &b.cell,
                 b.nominal_voltage_v(),
@@ -293,6 +313,7 @@ pub fn text(u: &Understood) -> Vec<String> {
         b.soc_min,
         b.soc_max
     ));
+    lines.push(format!("             {}", b.grid_charging()));
     lines.push(format!(
         "  ECMS       {} torque points, {}",
         u.ecms.torque_grid_points,
