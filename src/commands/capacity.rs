@@ -7,6 +7,7 @@ use hevsize::report::capacity::{files, text};
 use hevsize::sizing::capacity::{
     CapacityInput, CapacityParams, CapacityReport, CapacityRunError, run as run_capacity,
 };
+use hevsize::sizing::plausibility::grid_charge_warning;
 use hevsize::wltp::utility_factor::UtilityFactor;
 
 use super::{Failure, Header, Progress, finish, load, open_out_dir, out_dir, to_toml};
@@ -54,6 +55,10 @@ pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
         .collect::<Result<Vec<_>, _>>()?;
     let loaded = load(&args.common)?;
     let (vehicle, cycle) = (&loaded.vehicle, &loaded.cycle);
+    // Before the run, so that a run that then fails is told too.
+    if let Some(warning) = grid_charge_warning(vehicle.drive.grid_chargeable) {
+        errln!("warning: {warning}");
+    }
     let progress = Progress::new(&args.common);
     let report = run_capacity(vehicle, cycle, &params, &|stage| progress.say(stage))?;
 

@@ -36,7 +36,8 @@ const HEADER: &str = "\
 #   0.03 * mass_kg * wheel_radius_m^2);
 # - engine.torque_scale and engine.max_power_kw scale the OM611 map in data/ to your engine;
 # - battery: cells_in_series (or pack_voltage_v) sets the voltage class, pack_capacity_kwh the
-#   strings in parallel; the C-rates and soc_min/soc_max belong to the cell;
+#   strings in parallel; the C-rates and soc_min/soc_max belong to the cell; grid_chargeable
+#   says whether it is charged from the mains (`capacity` warns when false, assumes so when absent);
 # - motor: the peak torque and base speed set the rated power; capacity and power size them anew;
 # - ecms.hysteresis thresholds must lie inside the battery's SoC window;
 # - every comment says where its number came from: keep them true for yours.

@@ -285,7 +285,10 @@ pub fn text(
         &report.ev_performance,
     );
     let mut lines = vec![format!("hevsize capacity: {vehicle} on {cycle}")];
-    if let Some(note) = note {
+    for note in note
+        .into_iter()
+        .chain(report.notes.iter().map(String::as_str))
+    {
         lines.push(format!("  note: {note}"));
     }
     lines.push(format!(

@@ -1,5 +1,6 @@
-//! Plausibility of a design against what is usual for its voltage class: a warning beside the
-//! result, never a refusal (a study may go past the usual on purpose).
+//! Plausibility of a design against what is usual for its voltage class, and of a method
+//! against the vehicle it is given: a warning beside the result, never a refusal (a study may go
+//! past the usual on purpose).
 
 use crate::spec::show;
 
@@ -38,6 +39,23 @@ pub fn current_warning(voltage_v: f64, current_a: f64, limit_a: f64) -> Option<S
     })
 }
 
+/// The warning for the capacity method, whose WLTP CD+CS test is that of an off-vehicle
+/// chargeable hybrid (paper sections 2 and 5.1: it starts with the battery charged from the
+/// mains), given a vehicle whose spec says its battery is not charged from the grid.
+pub fn grid_charge_warning(grid_chargeable: Option<bool>) -> Option<String> {
+    (grid_chargeable == Some(false)).then(|| {
+        "the spec says the battery is not charged from the grid (battery.grid_chargeable = false), but the capacity method runs the WLTP charge-depleting + charge-sustaining test of a plug-in hybrid, which assumes a charge from the mains before the test: its range, utility factor and weighted CO2 do not apply to this vehicle; size a hybrid without a charge inlet with `hevsize power`, or set grid_chargeable = true if it has one".to_string()
+    })
+}
+
+/// The note for the capacity method when the spec does not say whether the battery is charged
+/// from the grid: it is assumed to be, as the WLTP CD+CS test assumes.
+pub fn grid_charge_note(grid_chargeable: Option<bool>) -> Option<String> {
+    grid_chargeable.is_none().then(|| {
+        "the spec does not say whether the battery is charged from the grid (battery.grid_chargeable): assumed so, as the WLTP charge-depleting + charge-sustaining test does".to_string()
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -57,5 +75,18 @@ mod tests {
         assert_eq!(current_warning(48.1, -431.7, 500.0), None);
         assert!(current_warning(48.1, -501.0, 500.0).is_some());
         assert_eq!(current_warning(351.5, 312.0, 600.0), None);
+    }
+
+    #[test]
+    fn grid_charging_warns_when_denied_and_notes_when_not_stated() {
+        let warning = grid_charge_warning(Some(false)).unwrap();
+        assert!(warning.contains("not charged from the grid"), "{warning}");
+        assert!(warning.contains("`hevsize power`"), "{warning}");
+        assert_eq!(grid_charge_warning(Some(true)), None);
+        assert_eq!(grid_charge_warning(None), None);
+        let note = grid_charge_note(None).unwrap();
+        assert!(note.contains("assumed so"), "{note}");
+        assert_eq!(grid_charge_note(Some(true)), None);
+        assert_eq!(grid_charge_note(Some(false)), None);
     }
 }

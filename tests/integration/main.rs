@@ -10,6 +10,7 @@ mod figures;
 mod flags;
 mod fuel_map_csv;
 mod golden;
+mod grid_charge;
 mod init;
 mod layout;
 mod manager_seam;

@@ -17,6 +17,7 @@ use crate::sizing::checks::{MAX_CO2_G_KM, ParamError, between, list_between, pos
 use crate::sizing::ev_performance::{EvPerformance, TractionPoint, ev_performance, traction_curve};
 use crate::sizing::ice_only::ice_only_run;
 use crate::sizing::pack::{PackDesign, design_pack};
+use crate::sizing::plausibility::{grid_charge_note, grid_charge_warning};
 use crate::vehicle::Vehicle;
 use crate::wltp::cd_cs::{CdCsTest, OvcResults};
 use crate::wltp::utility_factor::UtilityFactor;
@@ -113,6 +114,13 @@ pub struct CapacityReport {
     pub sweep: Vec<CapacityRow>,
     /// Eq. 1-5 under each curve, on the same simulations.
     pub by_utility_factor: Vec<CurveResult>,
+    /// What the run assumed that the spec does not say (grid charging, when not stated).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
+    /// What is unusual about the run (the test of a plug-in on a battery not charged from the
+    /// grid).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
     /// The ICE-only torque locus the EM was sized from.
     #[serde(skip)]
     pub locus: Vec<LocusPoint>,
@@ -303,6 +311,12 @@ pub fn run(
         range_fit_km_per_kwh: linear_fit(&range_points),
         sweep: rows,
         by_utility_factor,
+        notes: grid_charge_note(vehicle.drive.grid_chargeable)
+            .into_iter()
+            .collect(),
+        warnings: grid_charge_warning(vehicle.drive.grid_chargeable)
+            .into_iter()
+            .collect(),
         locus,
         traction_curve: curve,
         test: target.test,
