@@ -133,8 +133,8 @@ fn the_shipped_plug_in_has_no_warning_and_an_unstated_one_is_assumed_grid_charge
 
 #[test]
 fn the_shipped_mild_hybrid_is_warned_before_its_capacity_run_fails() {
-    // Its 48 V pack never depletes on the CD+CS test (R_CDA <= 0), so no capacity meets the
-    // default target: the warning says why before the error.
+    // Its 48 V pack never depletes on the CD+CS test (R_CDA <= 0), so eq. 5 has no range to
+    // scale: the warning says why before the error, and the error names the range.
     let dir = tempfile::tempdir().unwrap();
     let run = capacity(dir.path(), &crate::shipped_vehicle("p2_mhev"), &[]);
     assert_eq!(run.code, 3, "{}", run.stderr);
@@ -144,6 +144,13 @@ fn the_shipped_mild_hybrid_is_warned_before_its_capacity_run_fails() {
         .expect("a warning");
     let error = run.stderr.find("error: ").expect("an error");
     assert!(warning < error, "{}", run.stderr);
+    // The error says why: no charge-depleting range to scale (eq. 3 and 5), not a failure to
+    // converge.
+    let message = &run.stderr[error..];
+    assert!(
+        message.contains("2.40 kWh battery gives no charge-depleting range (R_CDA = -0.18 km"),
+        "{message}"
+    );
     assert!(run.summary.is_none());
 }
 

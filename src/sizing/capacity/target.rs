@@ -61,6 +61,14 @@ pub enum TargetError {
         co2_cs_g_km: f64,
     },
     #[error(
+        "the CD+CS test of a {capacity_kwh:.2} kWh battery gives no charge-depleting range (R_CDA = {r_cda_km:.2} km by eq. 3, at {co2_weighted_g_km:.2} g/km weighted): the battery does not deplete over the test, from battery.soc_initial to its charge-sustaining level, so eq. 5 has no range to scale; a plug-in starts full (soc_initial near soc_max), and a hybrid without a charge inlet is sized with `hevsize power`"
+    )]
+    NoDepletion {
+        capacity_kwh: f64,
+        r_cda_km: f64,
+        co2_weighted_g_km: f64,
+    },
+    #[error(
         "the capacity for {target_g_km} g/km did not settle within 1 g/km in {iterations} iterations (last {last_kwh:.2} kWh at {last_g_km:.2} g/km)"
     )]
     NoConvergence {
@@ -80,6 +88,13 @@ fn next_capacity(
     target_g_km: f64,
     max_kwh: f64,
 ) -> Result<(f64, f64, f64), TargetError> {
+    if row.r_cda_km <= 0.0 {
+        return Err(TargetError::NoDepletion {
+            capacity_kwh,
+            r_cda_km: row.r_cda_km,
+            co2_weighted_g_km: row.co2_weighted_g_km,
+        });
+    }
     let phi_tar =
         target_utility_factor(row.utility_factor_r_cda, row.co2_weighted_g_km, target_g_km);
     if phi_tar <= 0.0 {
