@@ -11,6 +11,7 @@ pub mod maps;
 pub mod out_dir;
 pub mod plot;
 pub mod power;
+pub mod precision;
 pub mod simulate;
 pub mod summary;
 pub mod sweep;
