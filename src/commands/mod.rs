@@ -15,6 +15,7 @@ use std::path::{Path, PathBuf};
 
 use hevsize::cycle::Cycle;
 use hevsize::report::OutDir;
+use hevsize::report::precision::rounded;
 use hevsize::vehicle::Vehicle;
 
 pub use failure::{Failure, error_json};
@@ -144,18 +145,24 @@ pub fn finish<T: serde::Serialize>(
         errln!("note: {note}");
     }
     if common.json {
-        outln!("{}", to_json(summary));
+        outln!("{}", report_json(summary));
         return Ok(None);
     }
     Ok(Some(committed.files))
 }
 
-/// Serialises a summary as TOML.
+/// Serialises a summary as TOML, its numbers written by the precision policy
+/// (`hevsize::report::precision`).
 pub fn to_toml<T: serde::Serialize>(value: &T) -> String {
-    toml::to_string(value).expect("summaries are tables of numbers, strings and arrays")
+    toml::to_string(&rounded(value)).expect("summaries are tables of numbers, strings and arrays")
 }
 
-/// Serialises a summary as JSON.
+/// Serialises a value as JSON.
 pub fn to_json<T: serde::Serialize>(value: &T) -> String {
     serde_json::to_string_pretty(value).expect("summaries serialise")
+}
+
+/// Serialises a report's summary as JSON, with the same keys and numbers as its TOML.
+pub fn report_json<T: serde::Serialize>(summary: &T) -> String {
+    to_json(&rounded(summary))
 }

@@ -9,7 +9,7 @@ use hevsize::sweep::collect::Finished;
 use hevsize::sweep::shard::{MANIFEST, Manifest, POINTS, Shard};
 use hevsize::sweep::{plan, points};
 
-use super::{Failure, open_out_dir, to_json, to_toml};
+use super::{Failure, open_out_dir, report_json, to_toml};
 use crate::cli::SweepArgs;
 
 /// The figure of a whole report.
@@ -114,7 +114,7 @@ pub fn run(args: &SweepArgs) -> Result<(), Failure> {
     out.write(POINTS, &finished.points_csv)?;
     let files = commit(out)?;
     if args.json {
-        outln!("{}", to_json(&manifest));
+        outln!("{}", report_json(&manifest));
         return Ok(());
     }
     outln!(
@@ -159,7 +159,7 @@ pub fn write_report(
     out.write(FIGURE, finished.figure.as_bytes())?;
     let files = commit(out)?;
     if json {
-        outln!("{}", to_json(summary));
+        outln!("{}", report_json(summary));
         return Ok(());
     }
     for line in text(command, summary) {

@@ -1,7 +1,9 @@
 //! The power method's report files: its CSV tables and its figures (paper Figures 13-19), one
 //! function per file, and its text summary.
 
-use super::csv::csv_bytes;
+use serde::Serialize;
+
+use super::csv::csv_of;
 use super::maps::{bsfc_map, em_map, em_points, engine_points};
 use super::plot::{Chart, PALETTE, contour, stack};
 use super::trace::trace_csv;
@@ -104,103 +106,110 @@ pub fn text(report: &PowerReport, vehicle: &str, cycle: &str, note: Option<&str>
 }
 
 fn braking_points_csv(points: &[BrakingPoint], p0_w: f64, w0: f64) -> Vec<u8> {
-    csv_bytes(
-        &[
-            "time_s",
-            "em_speed_rpm",
-            "torque_nm",
-            "power_kw",
-            "inside_characteristic",
-        ],
-        points.iter().map(|p| {
-            vec![
-                format!("{:.3}", p.time_s),
-                format!("{:.2}", p.speed_rad_s / RPM_TO_RAD_S),
-                format!("{:.3}", p.torque_nm),
-                format!("{:.4}", p.power_w / 1e3),
-                (p.power_w <= recoverable_power_w(p0_w, w0, p.speed_rad_s)).to_string(),
-            ]
-        }),
-    )
+    #[derive(Serialize)]
+    struct Row {
+        time_s: f64,
+        em_speed_rpm: f64,
+        torque_nm: f64,
+        power_kw: f64,
+        inside_characteristic: bool,
+    }
+    let rows: Vec<Row> = points
+        .iter()
+        .map(|p| Row {
+            time_s: p.time_s,
+            em_speed_rpm: p.speed_rad_s / RPM_TO_RAD_S,
+            torque_nm: p.torque_nm,
+            power_kw: p.power_w / 1e3,
+            inside_characteristic: p.power_w <= recoverable_power_w(p0_w, w0, p.speed_rad_s),
+        })
+        .collect();
+    csv_of(&rows)
 }
 
 fn distribution_csv(d: &Distribution) -> Vec<u8> {
+    #[derive(Serialize)]
+    struct Row {
+        speed_rpm_low: f64,
+        speed_rpm_high: f64,
+        power_kw_low: f64,
+        power_kw_high: f64,
+        time_s: f64,
+        density: f64,
+    }
     let max = d.max_time_s();
     let mut rows = Vec::new();
     for (i, row) in d.time_s.iter().enumerate() {
         for (j, &t) in row.iter().enumerate() {
-            rows.push(vec![
-                format!("{:.0}", i as f64 * SPEED_BIN_RPM),
-                format!("{:.0}", (i + 1) as f64 * SPEED_BIN_RPM),
-                format!("{:.0}", j as f64 * POWER_BIN_KW),
-                format!("{:.0}", (j + 1) as f64 * POWER_BIN_KW),
-                format!("{t:.3}"),
-                format!("{:.5}", t / max),
-            ]);
+            rows.push(Row {
+                speed_rpm_low: i as f64 * SPEED_BIN_RPM,
+                speed_rpm_high: (i + 1) as f64 * SPEED_BIN_RPM,
+                power_kw_low: j as f64 * POWER_BIN_KW,
+                power_kw_high: (j + 1) as f64 * POWER_BIN_KW,
+                time_s: t,
+                density: t / max,
+            });
         }
     }
-    csv_bytes(
-        &[
-            "speed_rpm_low",
-            "speed_rpm_high",
-            "power_kw_low",
-            "power_kw_high",
-            "time_s",
-            "density",
-        ],
-        rows,
-    )
+    csv_of(&rows)
 }
 
 fn recovery_map_csv(map: &RecoveryMap) -> Vec<u8> {
+    #[derive(Serialize)]
+    struct Row {
+        max_power_kw: f64,
+        base_speed_rpm: f64,
+        recovered_share: f64,
+    }
     let mut rows = Vec::new();
     for (p, row) in map.max_power_w.iter().zip(&map.share) {
-        for (w, s) in map.base_speed_rad_s.iter().zip(row) {
-            rows.push(vec![
-                format!("{:.3}", p / 1e3),
-                format!("{:.1}", w / RPM_TO_RAD_S),
-                format!("{s:.6}"),
-            ]);
+        for (w, &s) in map.base_speed_rad_s.iter().zip(row) {
+            rows.push(Row {
+                max_power_kw: p / 1e3,
+                base_speed_rpm: w / RPM_TO_RAD_S,
+                recovered_share: s,
+            });
         }
     }
-    csv_bytes(&["max_power_kw", "base_speed_rpm", "recovered_share"], rows)
+    csv_of(&rows)
 }
 
 fn rows_csv(rows: &[Row]) -> Vec<u8> {
-    csv_bytes(
-        &[
-            "max_power_kw",
-            "base_speed_rpm",
-            "peak_torque_nm",
-            "battery_capacity_ah",
-            "pack",
-            "s",
-            "fuel_l_100km",
-            "fuel_saving",
-            "recovered_share_simulated",
-            "recovered_share_eq13",
-            "soc_peak_to_peak",
-            "cs_energy_change_wh",
-            "cs_balanced",
-        ],
-        rows.iter().map(|r| {
-            vec![
-                format!("{:.3}", r.max_power_kw),
-                format!("{:.1}", r.base_speed_rpm),
-                format!("{:.3}", r.peak_torque_nm),
-                format!("{:.3}", r.battery_capacity_ah),
-                format!("{}s{}p", r.pack_cells_in_series, r.pack_cells_in_parallel),
-                format!("{:.5}", r.s),
-                format!("{:.4}", r.fuel_l_100km),
-                format!("{:.5}", r.fuel_saving),
-                format!("{:.5}", r.recovered_share_simulated),
-                format!("{:.5}", r.recovered_share_eq13),
-                format!("{:.5}", r.soc_peak_to_peak),
-                format!("{:.2}", r.charge_sustaining.ress_energy_change_wh),
-                r.charge_sustaining.balanced.to_string(),
-            ]
-        }),
-    )
+    #[derive(Serialize)]
+    struct Line {
+        max_power_kw: f64,
+        base_speed_rpm: f64,
+        peak_torque_nm: f64,
+        battery_capacity_ah: f64,
+        pack: String,
+        s: f64,
+        fuel_l_100km: f64,
+        fuel_saving: f64,
+        recovered_share_simulated: f64,
+        recovered_share_eq13: f64,
+        soc_peak_to_peak: f64,
+        cs_energy_change_wh: f64,
+        cs_balanced: bool,
+    }
+    let lines: Vec<Line> = rows
+        .iter()
+        .map(|r| Line {
+            max_power_kw: r.max_power_kw,
+            base_speed_rpm: r.base_speed_rpm,
+            peak_torque_nm: r.peak_torque_nm,
+            battery_capacity_ah: r.battery_capacity_ah,
+            pack: format!("{}s{}p", r.pack_cells_in_series, r.pack_cells_in_parallel),
+            s: r.s,
+            fuel_l_100km: r.fuel_l_100km,
+            fuel_saving: r.fuel_saving,
+            recovered_share_simulated: r.recovered_share_simulated,
+            recovered_share_eq13: r.recovered_share_eq13,
+            soc_peak_to_peak: r.soc_peak_to_peak,
+            cs_energy_change_wh: r.charge_sustaining.ress_energy_change_wh,
+            cs_balanced: r.charge_sustaining.balanced,
+        })
+        .collect();
+    csv_of(&lines)
 }
 
 /// Braking energy per (speed, power) cell of the distribution's grid, Wh.

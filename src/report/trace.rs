@@ -1,5 +1,8 @@
-//! The per-step trace as CSV.
+//! The per-step trace as CSV, its numbers written by the precision policy
+//! ([`super::precision`]); a quantity that does not apply to a step (`s` where no ECMS ran) is
+//! an empty field.
 
+use super::precision::text;
 use crate::cycle::Cycle;
 use crate::powertrain::RPM_TO_RAD_S;
 use crate::sim::StepRecord;
@@ -39,9 +42,9 @@ pub fn write_trace<'a>(
         let mut last_time = time_offset_s;
         for (i, r) in records.iter().enumerate() {
             distance_km += r.speed_m_s * cycle.step_duration_s(i) / 1000.0;
-            let num = |v: f64, digits: usize| {
+            let num = |name: &str, v: f64| {
                 if v.is_finite() {
-                    format!("{v:.digits$}")
+                    text(name, v)
                 } else {
                     String::new()
                 }
@@ -49,22 +52,22 @@ pub fn write_trace<'a>(
             last_time = time_offset_s + r.time_s;
             out.write_record([
                 (k + 1).to_string(),
-                num(last_time, 3),
-                num(r.speed_m_s * 3.6, 3),
+                num("time_s", last_time),
+                num("speed_kmh", r.speed_m_s * 3.6),
                 cycle.phases[r.phase].name.clone(),
                 r.gear.to_string(),
                 r.mode.name().to_string(),
-                num(r.engine_speed_rad_s / RPM_TO_RAD_S, 1),
-                num(r.engine_torque_nm, 3),
-                num(r.em_speed_rad_s / RPM_TO_RAD_S, 1),
-                num(r.em_torque_nm, 3),
-                num(r.brake_torque_nm, 3),
-                num(r.fuel_rate_g_s, 5),
-                num(r.battery_current_a, 3),
-                num(r.battery_voltage_v, 3),
-                num(r.soc, 6),
-                num(r.s, 5),
-                num(distance_km, 5),
+                num("engine_speed_rpm", r.engine_speed_rad_s / RPM_TO_RAD_S),
+                num("engine_torque_nm", r.engine_torque_nm),
+                num("em_speed_rpm", r.em_speed_rad_s / RPM_TO_RAD_S),
+                num("em_torque_nm", r.em_torque_nm),
+                num("brake_torque_nm", r.brake_torque_nm),
+                num("fuel_rate_g_s", r.fuel_rate_g_s),
+                num("battery_current_a", r.battery_current_a),
+                num("battery_voltage_v", r.battery_voltage_v),
+                num("soc", r.soc),
+                num("s", r.s),
+                num("distance_km", distance_km),
             ])?;
         }
         time_offset_s = last_time - cycle.time_s[0];

@@ -15,6 +15,8 @@ pub mod shard;
 
 use rayon::prelude::*;
 
+use crate::report::precision;
+
 use collect::{Collector, INFEASIBLE, OK};
 use evaluate::{Outcome, Parameters};
 use plan::Plan;
@@ -69,7 +71,7 @@ pub fn plan_info(plan: &Plan, points: &[Point]) -> PlanInfo {
     }
 }
 
-/// Evaluates one point into its row (numbers in their shortest round-trip form). A point whose
+/// Evaluates one point into its row (numbers by the precision policy of the reports). A point whose
 /// combination of values the spec's rules refuse (a pack too weak for the EM) is infeasible;
 /// each value alone passed them when the plan was read.
 pub fn evaluate_point(plan: &Plan, point: &Point) -> Vec<String> {
@@ -109,11 +111,13 @@ fn row(plan: &Plan, point: &Point, outcome: Outcome) -> Vec<String> {
     if plan.evaluation.weighs_utility_factor() {
         row.push(plan.utility_factors[point.utility_factor].label.clone());
     }
-    row.extend(point.values.iter().map(|v| v.to_string()));
+    let axes = plan.axes.iter().zip(&point.values);
+    row.extend(axes.map(|(axis, &v)| precision::text(&axis.field, v)));
     match outcome {
         Outcome::Done(values) => {
             row.push(OK.into());
-            row.extend(values.iter().map(|v| v.to_string()));
+            let columns = plan.evaluation.result_columns().iter();
+            row.extend(columns.zip(values).map(|(c, v)| precision::text(c, v)));
             row.push(String::new());
         }
         Outcome::Infeasible(message) => {

@@ -178,8 +178,8 @@ fn sweep_rows_follow_table_4_trends() {
     // The cumulative UF is phi(R_CDA) of REFERENCE.md's curve.
     let eu_2017 = hevsize::wltp::utility_factor::UtilityFactor::eu_2017();
     for r in rows {
-        let phi = eu_2017.value(num(&r["r_cda_km"]));
-        assert!((num(&r["utility_factor_r_cda"]) - phi).abs() < 1e-12);
+        let (d, phi) = (num(&r["r_cda_km"]), num(&r["utility_factor_r_cda"]));
+        crate::assert_uf_at(&eu_2017, d, phi, "sweep row");
     }
 }
 

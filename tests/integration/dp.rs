@@ -271,7 +271,11 @@ fn simulate_ems_dp_writes_the_report_with_the_ecms_gap() {
     let gap = d["ecms_gap"].as_float().unwrap();
     let ecms_fuel = d["ecms"]["fuel_g"].as_float().unwrap();
     let dp_fuel = d["fuel_at_ecms_end_soc_g"].as_float().unwrap();
-    assert!((gap - (ecms_fuel / dp_fuel - 1.0)).abs() < 1e-12);
+    // each as written, to its last digit
+    let written = crate::rounding("ecms_gap", gap)
+        + (1.0 + gap) * (crate::rounding("fuel_g", ecms_fuel) + crate::rounding("fuel_g", dp_fuel))
+            / dp_fuel;
+    assert!((gap - (ecms_fuel / dp_fuel - 1.0)).abs() <= written);
     // The reported fuel is the replay's: the cycle totals hold it.
     let fuel_g = d["fuel_g"].as_float().unwrap();
     assert!(fuel_g > 1000.0 && fuel_g < 2500.0, "{fuel_g}");

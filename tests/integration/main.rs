@@ -146,3 +146,33 @@ pub fn non_finite_floats(report: &toml::Table) -> Vec<String> {
     walk(&toml::Value::Table(report.clone()), "", &mut out);
     out
 }
+
+/// Half the step of the last digit at which a report writes `value` of the quantity `name`
+/// (`hevsize::report::precision`): the most a written number differs from the computed one.
+pub fn rounding(name: &str, value: f64) -> f64 {
+    0.5 * hevsize::report::precision::step(name, value)
+}
+
+/// A computed `value` of the quantity `name` as a report writes it.
+pub fn written(name: &str, value: f64) -> f64 {
+    hevsize::report::precision::round(name, value)
+}
+
+/// Asserts that a report's `phi` is `curve`'s utility factor at the report's `r_cda_km`, both as
+/// written: within half a step of the UF's last digit, plus what half a step of the range's last
+/// digit moves the curve.
+pub fn assert_uf_at(
+    curve: &hevsize::wltp::utility_factor::UtilityFactor,
+    r_cda_km: f64,
+    phi: f64,
+    what: &str,
+) {
+    let h = rounding("r_cda_km", r_cda_km);
+    let slope_per_km = (curve.value(r_cda_km + h) - curve.value(r_cda_km - h)).abs() / (2.0 * h);
+    let tolerance = rounding("utility_factor_r_cda", phi) + slope_per_km * h + 1e-12;
+    let expected = curve.value(r_cda_km);
+    assert!(
+        (phi - expected).abs() <= tolerance,
+        "{what}: UF {phi} at {r_cda_km} km, the curve gives {expected} (within {tolerance})"
+    );
+}

@@ -7,6 +7,8 @@ use std::path::PathBuf;
 use assert_cmd::Command;
 use hevsize::report::trace::TRACE_COLUMNS;
 
+use crate::rounding;
+
 /// WLTC class 3b distance, km (GTR 15 Annex 1; REFERENCE.md).
 const WLTC_3B_KM: f64 = 23.2663;
 /// Its four phases, km.
@@ -137,8 +139,21 @@ fn assert_balance(span: &toml::Value, what: &str) {
     let scale = supplied.abs().max(used.abs());
     assert!(scale > 0.1, "{what}: no energy flowed ({supplied} kWh)");
     let error = (supplied - used) / scale;
+    // each energy is written to its last digit (src/report/precision.rs)
+    let energies = [
+        "fuel_energy_kwh",
+        "battery_energy_out_kwh",
+        "wheel_traction_kwh",
+        "wheel_braking_kwh",
+    ];
+    let terms = energies.into_iter().map(|k| rounding(k, get(k))).chain(
+        losses
+            .iter()
+            .map(|(k, v)| rounding("losses_kwh", number(v, k))),
+    );
+    let written = terms.sum::<f64>() / scale;
     assert!(
-        error.abs() <= 1e-6,
+        error.abs() <= 1e-6 + written,
         "{what}: recomputed balance error {error:e} ({supplied} kWh in, {used} kWh out)"
     );
 }
@@ -195,7 +210,7 @@ fn ice_only_wltc_3b_against_the_hand_check() {
     assert_within(
         num(s, "cycle.wheel_traction_kwh"),
         e_cycle_j / 3.6e6,
-        1e-9,
+        rounding("wheel_traction_kwh", e_cycle_j / 3.6e6),
         "wheel traction, kWh",
     );
     // Hand check of the fuel (VALIDATION.md): the engine's positive work is about E_cycle over
@@ -222,11 +237,12 @@ fn ice_only_wltc_3b_against_the_hand_check() {
     assert_eq!(num(s, "cycle.trace_misses"), 0.0);
     assert_eq!(value(s, "input.ems").as_str(), Some("ice-only"));
     assert_eq!(num(s, "input.battery_mass_kg"), 0.0);
-    // CO2 is the fuel volume times the spec's 2640 g/l.
+    // CO2 is the fuel volume times the spec's 2640 g/l, each as written.
+    let (co2, fuel) = (num(s, "cycle.co2_g_km"), num(s, "cycle.fuel_l_100km"));
     assert_within(
-        num(s, "cycle.co2_g_km"),
-        num(s, "cycle.fuel_l_100km") / 100.0 * 2640.0,
-        1e-9,
+        co2,
+        fuel / 100.0 * 2640.0,
+        rounding("co2_g_km", co2) + 26.4 * rounding("fuel_l_100km", fuel),
         "CO2 from fuel",
     );
     // --json prints the same summary on stdout.
@@ -262,10 +278,12 @@ fn wltc_3b_phase_distances() {
         assert_within(d, km, 1e-4, &format!("{name} distance, km"));
         total += d;
     }
+    // each of the four phases and the cycle within half a step of the last digit written
+    let cycle_km = num(&r.summary, "cycle.distance_km");
     assert_within(
         total,
-        num(&r.summary, "cycle.distance_km"),
-        1e-9,
+        cycle_km,
+        5.0 * rounding("distance_km", cycle_km),
         "sum of the phases",
     );
 }
@@ -284,7 +302,16 @@ fn assert_tuned(stem: &str, r: &Report) {
     assert!(share <= 0.005, "{stem}: |Delta E| / E_fuel = {share}");
     let change_wh = num(s, "charge_sustaining.ress_energy_change_wh");
     let fuel_wh = num(s, "charge_sustaining.fuel_energy_wh");
-    assert_within(share, change_wh.abs() / fuel_wh, 1e-12, "change_to_fuel");
+    let written_ratio = rounding("change_to_fuel", share)
+        + (rounding("ress_energy_change_wh", change_wh)
+            + share * rounding("fuel_energy_wh", fuel_wh))
+            / fuel_wh;
+    assert_within(
+        share,
+        change_wh.abs() / fuel_wh,
+        written_ratio,
+        "change_to_fuel",
+    );
     let spec = spec(stem);
     let lo = num(&spec, "ecms.s_search_min");
     let hi = num(&spec, "ecms.s_search_max");
@@ -441,7 +468,7 @@ fn custom_cycle_with_half_second_steps_in_m_s() {
     assert_within(
         num(s, "cycle.distance_km"),
         trapezoid_m / 1000.0,
-        1e-9,
+        rounding("distance_km", trapezoid_m / 1000.0),
         "distance, km",
     );
     assert_within(num(s, "cycle.duration_s"), 40.0, 1e-9, "duration, s");

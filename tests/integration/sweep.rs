@@ -8,6 +8,8 @@ use std::path::{Path, PathBuf};
 
 use assert_cmd::Command;
 
+use crate::{rounding, written};
+
 fn root() -> PathBuf {
     crate::repo_root()
 }
@@ -141,14 +143,19 @@ fn the_unsharded_report_holds_every_point_once_sorted_by_id() {
     assert_eq!(ids, sorted, "sorted by id, each once");
     for r in &rows {
         assert_eq!(r[5], "ok", "{r:?}");
-        // the EM's peak power from its torque at the Table 6 base speed of 1500 rpm
+        // the EM's peak power from its torque at the Table 6 base speed of 1500 rpm, each as
+        // written (to its last digit)
         let torque: f64 = r[3].parse().unwrap();
         let kw: f64 = r[6].parse().unwrap();
-        assert!((kw - torque * 1500.0 * std::f64::consts::PI / 30.0 / 1e3).abs() < 1e-9);
+        let kw_per_nm = 1500.0 * std::f64::consts::PI / 30.0 / 1e3;
+        let written =
+            rounding("em_peak_power_kw", kw) + kw_per_nm * rounding("peak_torque_nm", torque);
+        assert!((kw - torque * kw_per_nm).abs() <= written, "{r:?}");
         // the 13s10p pack of Table 7: 13 * 10 * 3.7 V * 5 Ah, at 113 Wh/kg
         let kwh: f64 = r[7].parse().unwrap();
         let kg: f64 = r[8].parse().unwrap();
-        assert!((kwh - 2.405).abs() < 1e-12 && (kg - 2405.0 / 113.0).abs() < 1e-9);
+        let kg_written = rounding("battery_mass_kg", kg);
+        assert!((kwh - 2.405).abs() < 1e-12 && (kg - 2405.0 / 113.0).abs() <= kg_written);
         // the WLTC class 3b is 23.27 km, the class 3a 23.2 km or so
         let km: f64 = r[9].parse().unwrap();
         assert!((23.1..23.3).contains(&km), "{km} km");
@@ -167,9 +174,10 @@ fn a_row_holds_what_the_library_computes_for_its_edited_spec() {
     let row: Vec<&str> = csv
         .lines()
         .map(|l| l.split(',').collect::<Vec<_>>())
-        .find(|r| r[2] == "wltc_class3b" && r[3] == "117.60000000000001" && r[4] == "3400")
+        .find(|r| r[2] == "wltc_class3b" && r[3] == "117.6" && r[4] == "3400")
         .expect("the 0.8 x 147 N m, 3400 kg point on the class 3b");
-    // the same vehicle by editing the spec's text by hand
+    // the same vehicle by editing the spec's text by hand, with the torque the sweep ran at
+    // (0.8 x 147 N m in f64; the row writes it to the policy's 3 decimals)
     let path = root().join("vehicles/p2_mhev.toml");
     let text = fs::read_to_string(&path)
         .unwrap()
@@ -195,8 +203,11 @@ fn a_row_holds_what_the_library_computes_for_its_edited_spec() {
     .unwrap();
     let km = run.totals.distance_m / 1000.0;
     let co2 = v.engine.fuel.co2_g(run.totals.fuel_g) / km;
-    assert_eq!(row[11].parse::<f64>().unwrap(), co2);
-    assert_eq!(row[12].parse::<f64>().unwrap(), run.end.soc);
+    assert_eq!(row[11].parse::<f64>().unwrap(), written("co2_g_km", co2));
+    assert_eq!(
+        row[12].parse::<f64>().unwrap(),
+        written("soc_end", run.end.soc)
+    );
 }
 
 #[test]
@@ -585,19 +596,21 @@ fn a_capacity_point_is_the_cd_cs_test_of_the_library_under_each_curve() {
         let uf = UtilityFactor::resolve(row[3]).unwrap();
         let (expect, _) =
             hevsize::sizing::capacity::evaluate_capacity(&v, &cycle, 20.0, &uf, false).unwrap();
-        assert_eq!(
-            col(row, "co2_weighted_g_km"),
-            expect.co2_weighted_g_km,
-            "{}",
-            row[3]
-        );
-        assert_eq!(col(row, "r_cda_km"), expect.r_cda_km);
-        assert_eq!(
-            col(row, "utility_factor_r_cda"),
-            expect.utility_factor_r_cda
-        );
-        // 20 kWh at 113 Wh/kg (paper Table 5)
-        assert!((col(row, "battery_mass_kg") - 20_000.0 / 113.0).abs() < 1e-9);
+        // the library's values as the report writes them
+        for (column, value) in [
+            ("co2_weighted_g_km", expect.co2_weighted_g_km),
+            ("r_cda_km", expect.r_cda_km),
+            ("utility_factor_r_cda", expect.utility_factor_r_cda),
+            // 20 kWh at 113 Wh/kg (paper Table 5)
+            ("battery_mass_kg", 20_000.0 / 113.0),
+        ] {
+            assert_eq!(
+                col(row, column),
+                written(column, value),
+                "{column} {}",
+                row[3]
+            );
+        }
         co2.insert(row[3], col(row, "co2_weighted_g_km"));
     }
     // the same range weighs less under the longer normalisation distance: more CO2

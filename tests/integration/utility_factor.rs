@@ -170,10 +170,7 @@ fn one_run_compares_curves_as_separate_runs_would() {
         let uf = UtilityFactor::resolve(name).unwrap();
         for (j, r) in rows.iter().enumerate() {
             let phi = num(&c["sweep_utility_factor_r_cda"][j]);
-            assert!(
-                (phi - uf.value(num(&r["r_cda_km"]))).abs() < 1e-12,
-                "{name}"
-            );
+            crate::assert_uf_at(&uf, num(&r["r_cda_km"]), phi, name);
         }
     }
     // A longer d_n gives a smaller UF, so more CO2, at every capacity.
@@ -219,15 +216,20 @@ fn a_table_curve_sizes_the_pack_and_is_named() {
     for r in s["sweep"].as_array().unwrap() {
         let d = num(&r["r_cda_km"]);
         let phi = num(&r["utility_factor_r_cda"]);
-        assert!((phi - table.value(d)).abs() < 1e-12);
+        crate::assert_uf_at(&table, d, phi, name);
         assert!((phi - eu.value(d)).abs() < 5e-3, "{d} km: {phi}");
     }
     // Sized by the inverse of the table: phi_Tar of eq. 4 maps back to R_CDA,Tar.
     let e = &s["estimate"];
-    let r_tar = table
-        .distance_for_km(num(&e["utility_factor_target"]))
-        .unwrap();
-    assert!((r_tar - num(&e["r_cda_target_km"])).abs() < 1e-9);
+    let phi_tar = num(&e["utility_factor_target"]);
+    let r_tar = table.distance_for_km(phi_tar).unwrap();
+    // both as written: half a step of the range's last digit, plus what half a step of the
+    // UF's moves the inverse
+    let h = 1e-3;
+    let slope_per_km = (table.value(r_tar + h) - table.value(r_tar - h)) / (2.0 * h);
+    let written = crate::rounding("r_cda_target_km", r_tar)
+        + crate::rounding("utility_factor_target", phi_tar) / slope_per_km;
+    assert!((r_tar - num(&e["r_cda_target_km"])).abs() <= written);
     assert!((num(&s["wltp"]["co2_weighted_g_km"]) - 48.0).abs() <= 1.0);
 }
 
