@@ -8,6 +8,7 @@ mod cycles;
 mod dp;
 mod figures;
 mod flags;
+mod float_noise;
 mod fuel_map_csv;
 mod golden;
 mod init;
