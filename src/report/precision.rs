@@ -36,9 +36,12 @@
 //!
 //! Every fixed number of decimals keeps at least [`MIN_SIGNIFICANT`] significant digits, so a
 //! small value is never rounded to zero (the charge-sustaining ratio 0.00006276614 is written
-//! `0.0000628`, not `0.000063` as six decimals would give), and no number is written with more than 15 significant digits
-//! (what an f64 holds exactly). Zero is written `0`, never `-0`. Integers (counts, cell numbers)
-//! are written as they are; only floats are rounded. A rounded number is the f64 nearest the
+//! `0.0000628`, not `0.000063` as six decimals would give), down to a millionth of the
+//! resolution's step ([`RESIDUE`]): below that a number is the residue of float arithmetic (an
+//! f64 carries 16 digits: torques of 1000 N m that cancel leave 1e-13 N m), not a quantity, and
+//! is written `0`. No number is written with more than 15 significant digits (what an f64 holds
+//! exactly). Zero is written `0`, never `-0`. Integers (counts, cell numbers) are written as
+//! they are; only floats are rounded. A rounded number is the f64 nearest the
 //! rounded decimal, so writing it in its shortest form gives that decimal exactly, and rounding
 //! it again gives it back (a report read back and written again, as `merge` does, is unchanged).
 
@@ -56,6 +59,9 @@ pub enum Resolution {
 
 /// The fewest significant digits a number written to a fixed number of decimals keeps.
 pub const MIN_SIGNIFICANT: i32 = 3;
+/// Below this fraction of its resolution's step a number is the residue of float arithmetic
+/// (a brake torque of -1.1e-13 N m, a millionth of a millionth of its 0.001 N m), written `0`.
+pub const RESIDUE: f64 = 1e-6;
 /// The resolution of a quantity the policy does not name.
 pub const DEFAULT: Resolution = Resolution::Significant(6);
 /// The most significant digits an f64 holds exactly.
@@ -130,13 +136,15 @@ pub fn resolution_of(name: &str) -> Option<Resolution> {
     fraction.then_some(FRACTION)
 }
 
-/// The significant digits `value` (finite, not zero) is written with at `resolution`.
-fn significant_digits(resolution: Resolution, value: f64) -> i32 {
-    match resolution {
+/// The significant digits `value` (finite, not zero) is written with at `resolution`, or `None`
+/// when it is written as zero: the residue of float arithmetic.
+fn significant_digits(resolution: Resolution, value: f64) -> Option<i32> {
+    let digits = match resolution {
+        Resolution::Decimals(d) if value.abs() < RESIDUE * 10f64.powi(-d) => return None,
         Resolution::Decimals(d) => (leading_exponent(value) + 1 + d).max(MIN_SIGNIFICANT),
         Resolution::Significant(n) => n,
-    }
-    .clamp(1, MAX_SIGNIFICANT)
+    };
+    Some(digits.clamp(1, MAX_SIGNIFICANT))
 }
 
 /// The decimal exponent of the leading digit of `value` (finite, not zero).
@@ -150,21 +158,27 @@ pub fn round_to(resolution: Resolution, value: f64) -> f64 {
     if !value.is_finite() || value == 0.0 {
         return if value == 0.0 { 0.0 } else { value };
     }
-    let significant = significant_digits(resolution, value);
+    let Some(significant) = significant_digits(resolution, value) else {
+        return 0.0;
+    };
     let text = format!("{:.*e}", (significant - 1) as usize, value);
     let rounded: f64 = text.parse().expect("a formatted float parses");
     if rounded == 0.0 { 0.0 } else { rounded }
 }
 
 /// The step of the last digit `value` of the quantity `name` is written with (0.001 for a
-/// torque of 332.926 N m): a written number is within half of it of the computed one.
+/// torque of 332.926 N m; the resolution's own step for a residue written as zero): a written
+/// number is within half of it of the computed one.
 pub fn step(name: &str, value: f64) -> f64 {
     if !value.is_finite() || value == 0.0 {
         return 0.0;
     }
     let resolution = resolution_of(name).unwrap_or(DEFAULT);
-    let digits = significant_digits(resolution, value);
-    10f64.powi(leading_exponent(value) + 1 - digits)
+    match (significant_digits(resolution, value), resolution) {
+        (Some(digits), _) => 10f64.powi(leading_exponent(value) + 1 - digits),
+        (None, Resolution::Decimals(d)) => 10f64.powi(-d),
+        (None, Resolution::Significant(_)) => unreachable!("significant digits never zero a value"),
+    }
 }
 
 /// `value` of the quantity `name`, rounded by the policy.
@@ -239,6 +253,16 @@ mod tests {
         assert!((step("change_to_fuel", 6.276614204503731e-5) - 1e-7).abs() < 1e-20);
         assert!((step("unnamed_ratio", 1234567.891) - 10.0).abs() < 1e-9);
         assert_eq!(step("soc", 0.0), 0.0);
+    }
+
+    #[test]
+    fn float_residue_is_zero() {
+        // a millionth of the step and below: 1e-9 N m at 3 decimals
+        assert_eq!(text("brake_torque_nm", -1.1368683772161603e-13), "0");
+        assert_eq!(text("brake_torque_nm", 2e-9), "0.000000002");
+        assert_eq!(step("brake_torque_nm", -1.1368683772161603e-13), 1e-3);
+        // a relative quantity has no residue
+        assert_eq!(round("energy_balance_error", 1e-300), 1e-300);
     }
 
     #[test]
