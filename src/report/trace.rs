@@ -2,7 +2,7 @@
 //! ([`super::precision`]); a quantity that does not apply to a step (`s` where no ECMS ran) is
 //! an empty field.
 
-use super::precision::text;
+use super::precision::{DEFAULT, Resolution, resolution_of, round_to};
 use crate::cycle::Cycle;
 use crate::powertrain::RPM_TO_RAD_S;
 use crate::sim::StepRecord;
@@ -36,15 +36,35 @@ pub fn write_trace<'a>(
     runs: impl IntoIterator<Item = &'a [StepRecord]>,
 ) -> csv::Result<()> {
     out.write_record(TRACE_COLUMNS)?;
-    let mut distance_km = 0.0;
+    // Each column's resolution (named as the column), found once rather than for every number.
+    let [
+        _,
+        time_s,
+        speed_kmh,
+        _,
+        _,
+        _,
+        engine_speed_rpm,
+        engine_torque_nm,
+        em_speed_rpm,
+        em_torque_nm,
+        brake_torque_nm,
+        fuel_rate_g_s,
+        battery_current_a,
+        battery_voltage_v,
+        soc,
+        s,
+        distance_km,
+    ] = TRACE_COLUMNS.map(|c| resolution_of(c).unwrap_or(DEFAULT));
+    let mut driven_km = 0.0;
     let mut time_offset_s = 0.0;
     for (k, records) in runs.into_iter().enumerate() {
         let mut last_time = time_offset_s;
         for (i, r) in records.iter().enumerate() {
-            distance_km += r.speed_m_s * cycle.step_duration_s(i) / 1000.0;
-            let num = |name: &str, v: f64| {
+            driven_km += r.speed_m_s * cycle.step_duration_s(i) / 1000.0;
+            let num = |resolution: Resolution, v: f64| {
                 if v.is_finite() {
-                    text(name, v)
+                    round_to(resolution, v).to_string()
                 } else {
                     String::new()
                 }
@@ -52,22 +72,22 @@ pub fn write_trace<'a>(
             last_time = time_offset_s + r.time_s;
             out.write_record([
                 (k + 1).to_string(),
-                num("time_s", last_time),
-                num("speed_kmh", r.speed_m_s * 3.6),
+                num(time_s, last_time),
+                num(speed_kmh, r.speed_m_s * 3.6),
                 cycle.phases[r.phase].name.clone(),
                 r.gear.to_string(),
                 r.mode.name().to_string(),
-                num("engine_speed_rpm", r.engine_speed_rad_s / RPM_TO_RAD_S),
-                num("engine_torque_nm", r.engine_torque_nm),
-                num("em_speed_rpm", r.em_speed_rad_s / RPM_TO_RAD_S),
-                num("em_torque_nm", r.em_torque_nm),
-                num("brake_torque_nm", r.brake_torque_nm),
-                num("fuel_rate_g_s", r.fuel_rate_g_s),
-                num("battery_current_a", r.battery_current_a),
-                num("battery_voltage_v", r.battery_voltage_v),
-                num("soc", r.soc),
-                num("s", r.s),
-                num("distance_km", distance_km),
+                num(engine_speed_rpm, r.engine_speed_rad_s / RPM_TO_RAD_S),
+                num(engine_torque_nm, r.engine_torque_nm),
+                num(em_speed_rpm, r.em_speed_rad_s / RPM_TO_RAD_S),
+                num(em_torque_nm, r.em_torque_nm),
+                num(brake_torque_nm, r.brake_torque_nm),
+                num(fuel_rate_g_s, r.fuel_rate_g_s),
+                num(battery_current_a, r.battery_current_a),
+                num(battery_voltage_v, r.battery_voltage_v),
+                num(soc, r.soc),
+                num(s, r.s),
+                num(distance_km, driven_km),
             ])?;
         }
         time_offset_s = last_time - cycle.time_s[0];

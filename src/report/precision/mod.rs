@@ -45,6 +45,8 @@
 //! rounded decimal, so writing it in its shortest form gives that decimal exactly, and rounding
 //! it again gives it back (a report read back and written again, as `merge` does, is unchanged).
 
+mod decimal;
+
 use serde::Serialize;
 
 /// How finely a quantity is written.
@@ -161,8 +163,7 @@ pub fn round_to(resolution: Resolution, value: f64) -> f64 {
     let Some(significant) = significant_digits(resolution, value) else {
         return 0.0;
     };
-    let text = format!("{:.*e}", (significant - 1) as usize, value);
-    let rounded: f64 = text.parse().expect("a formatted float parses");
+    let rounded = decimal::to_significant(value, significant);
     if rounded == 0.0 { 0.0 } else { rounded }
 }
 
