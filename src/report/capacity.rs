@@ -6,6 +6,7 @@ use serde::Serialize;
 use super::csv::csv_of;
 use super::maps::{em_map, em_points};
 use super::plot::{Chart, PALETTE, stack};
+use super::render::{Render, render_all};
 use super::trace::trace_csv;
 use crate::cycle::Cycle;
 use crate::powertrain::RPM_TO_RAD_S;
@@ -16,38 +17,47 @@ use crate::wltp::cd_cs::CdCsTest;
 /// A report's files, by name, in the order they are written.
 pub fn files(report: &CapacityReport, cycle: &Cycle) -> Vec<(&'static str, Vec<u8>)> {
     let test = &report.test;
-    let mut files = vec![
-        ("sweep.csv", csv_of(&report.sweep)),
+    let mut files: Vec<Render> = vec![
+        ("sweep.csv", Box::new(|| csv_of(&report.sweep))),
         (
             "cd_cs_trace.csv",
-            trace_csv(cycle, test.cycles.iter().map(|r| r.records.as_slice())),
+            Box::new(|| trace_csv(cycle, test.cycles.iter().map(|r| r.records.as_slice()))),
         ),
-        ("phases.csv", csv_of(&test.phases)),
-        ("ice_torque_locus.csv", locus_csv(&report.locus)),
-        ("ev_performance.csv", csv_of(&report.traction_curve)),
+        ("phases.csv", Box::new(|| csv_of(&test.phases))),
+        (
+            "ice_torque_locus.csv",
+            Box::new(|| locus_csv(&report.locus)),
+        ),
+        (
+            "ev_performance.csv",
+            Box::new(|| csv_of(&report.traction_curve)),
+        ),
         (
             "fig10_em_working_points.svg",
-            fig10(&report.locus, test, &report.motor).into_bytes(),
+            Box::new(|| fig10(&report.locus, test, &report.motor).into_bytes()),
         ),
         (
             "fig11_soc_speed.svg",
-            fig11(test, cycle, report.battery.capacity_kwh).into_bytes(),
+            Box::new(|| fig11(test, cycle, report.battery.capacity_kwh).into_bytes()),
         ),
-        ("fig12_capacity_sweep.svg", fig12(report).into_bytes()),
+        (
+            "fig12_capacity_sweep.svg",
+            Box::new(|| fig12(report).into_bytes()),
+        ),
     ];
     if report.by_utility_factor.len() > 1 {
         let (rows, curves) = (&report.sweep, &report.by_utility_factor);
-        files.push((
-            "sweep_by_utility_factor.csv",
-            sweep_by_curve_csv(rows, curves),
-        ));
         let target = report.input.target_co2_g_km;
         files.push((
+            "sweep_by_utility_factor.csv",
+            Box::new(move || sweep_by_curve_csv(rows, curves)),
+        ));
+        files.push((
             "fig_co2_by_utility_factor.svg",
-            fig_by_curve(rows, curves, target).into_bytes(),
+            Box::new(move || fig_by_curve(rows, curves, target).into_bytes()),
         ));
     }
-    files
+    render_all(files)
 }
 
 fn sweep_by_curve_csv(rows: &[CapacityRow], curves: &[CurveResult]) -> Vec<u8> {

@@ -12,6 +12,7 @@ pub mod out_dir;
 pub mod plot;
 pub mod power;
 pub mod precision;
+pub mod render;
 pub mod simulate;
 pub mod summary;
 pub mod sweep;

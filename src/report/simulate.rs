@@ -3,9 +3,11 @@
 use super::energy_flow::energy_flow;
 use super::maps::{bsfc_map, em_map, em_points, engine_points};
 use super::plot::{Chart, PALETTE};
+use super::render::{Render, render_all};
 use super::summary::{PhaseSummary, SpanSummary};
 use super::trace::trace_csv;
 use crate::cycle::Cycle;
+use crate::powertrain::motor::Motor;
 use crate::sim::StepRecord;
 use crate::sizing::simulate::Simulation;
 use crate::vehicle::Vehicle;
@@ -16,38 +18,54 @@ use crate::vehicle::Vehicle;
 pub fn files(sim: &Simulation, cycle: &Cycle, vehicle: &Vehicle) -> Vec<(&'static str, Vec<u8>)> {
     let records = &sim.run.records;
     let how = format!("{}, {}", cycle.name, sim.input.ems);
-    let em_at = em_points(records);
-    let mut em = if em_at.is_empty() {
-        em_map(
-            &vehicle.drive.motor,
-            &format!("EM efficiency map ({how}: the EM gives no torque)"),
-        )
-    } else {
-        em_map(
-            &vehicle.drive.motor,
-            &format!("EM working points on its efficiency map ({how})"),
-        )
-    };
-    if !em_at.is_empty() {
-        em.scatter(&em_at, PALETTE[1], "EM working points");
-    }
-    let bsfc = bsfc_map(
-        &vehicle.engine,
-        &engine_points(records),
-        &format!("Engine working points on its BSFC map ({how})"),
-    );
-    let flow = energy_flow(&sim.run.totals, &format!("Energy flow ({how})"));
-    let mut files = vec![
-        ("trace.csv", trace_csv(cycle, [records.as_slice()])),
-        ("engine_bsfc_map.svg", bsfc.into_bytes()),
-        ("em_efficiency_map.svg", em.render().into_bytes()),
-        ("energy_flow.svg", flow.into_bytes()),
+    let how = how.as_str();
+    let mut files: Vec<Render> = vec![
+        (
+            "trace.csv",
+            Box::new(|| trace_csv(cycle, [records.as_slice()])),
+        ),
+        (
+            "engine_bsfc_map.svg",
+            Box::new(|| {
+                let title = format!("Engine working points on its BSFC map ({how})");
+                bsfc_map(&vehicle.engine, &engine_points(records), &title).into_bytes()
+            }),
+        ),
+        (
+            "em_efficiency_map.svg",
+            Box::new(|| em_figure(records, &vehicle.drive.motor, how).into_bytes()),
+        ),
+        (
+            "energy_flow.svg",
+            Box::new(|| energy_flow(&sim.run.totals, &format!("Energy flow ({how})")).into_bytes()),
+        ),
     ];
     if sim.dp.is_some() {
         let ecms = sim.ecms_reference.as_ref().map(|r| r.records.as_slice());
-        files.push(("soc.svg", soc_figure(records, ecms).into_bytes()));
+        files.push((
+            "soc.svg",
+            Box::new(move || soc_figure(records, ecms).into_bytes()),
+        ));
     }
-    files
+    render_all(files)
+}
+
+/// The EM's working points on its efficiency map (the map alone where the EM gives no torque).
+fn em_figure(records: &[StepRecord], motor: &Motor, how: &str) -> String {
+    let em_at = em_points(records);
+    if em_at.is_empty() {
+        return em_map(
+            motor,
+            &format!("EM efficiency map ({how}: the EM gives no torque)"),
+        )
+        .render();
+    }
+    let mut em = em_map(
+        motor,
+        &format!("EM working points on its efficiency map ({how})"),
+    );
+    em.scatter(&em_at, PALETTE[1], "EM working points");
+    em.render()
 }
 
 /// The SoC over the cycle: the DP's replay and the tuned ECMS.

@@ -1,11 +1,13 @@
 //! The power method's report files: its CSV tables and its figures (paper Figures 13-19), one
 //! function per file, and its text summary.
 
-use serde::Serialize;
+mod tables;
 
-use super::csv::csv_of;
+use tables::{braking_points_csv, distribution_csv, recovery_map_csv, rows_csv};
+
 use super::maps::{bsfc_map, em_map, em_points, engine_points};
 use super::plot::{Chart, PALETTE, contour, stack};
+use super::render::render_all;
 use super::trace::trace_csv;
 use crate::cycle::Cycle;
 use crate::powertrain::RPM_TO_RAD_S;
@@ -19,33 +21,56 @@ use crate::sizing::power::{
 pub fn files(report: &PowerReport, cycle: &Cycle) -> Vec<(&'static str, Vec<u8>)> {
     let (p0_w, w0) = (report.max_power_w, report.base_speed_rad_s);
     let (points, map, records) = (&report.points, &report.map, &report.validated.run.records);
-    let soc: Vec<(f64, f64)> = records.iter().map(|r| (r.time_s, 100.0 * r.soc)).collect();
-    vec![
-        ("braking_points.csv", braking_points_csv(points, p0_w, w0)),
+    let distribution = &report.distribution;
+    let validation = &report.validation;
+    render_all(vec![
+        (
+            "braking_points.csv",
+            Box::new(move || braking_points_csv(points, p0_w, w0)),
+        ),
         (
             "braking_distribution.csv",
-            distribution_csv(&report.distribution),
+            Box::new(move || distribution_csv(distribution)),
         ),
-        ("recovery_map.csv", recovery_map_csv(map)),
-        ("validation.csv", rows_csv(&report.validation)),
-        ("cs_trace.csv", trace_csv(cycle, [records.as_slice()])),
+        ("recovery_map.csv", Box::new(move || recovery_map_csv(map))),
+        ("validation.csv", Box::new(move || rows_csv(validation))),
+        (
+            "cs_trace.csv",
+            Box::new(move || trace_csv(cycle, [records.as_slice()])),
+        ),
         (
             "fig13_braking_distribution.svg",
-            fig13(&report.distribution, points).into_bytes(),
+            Box::new(move || fig13(distribution, points).into_bytes()),
         ),
         (
             "fig14_braking_points.svg",
-            fig14(points, p0_w, w0).into_bytes(),
+            Box::new(move || fig14(points, p0_w, w0).into_bytes()),
         ),
-        ("fig16_recovery_map.svg", fig16(map, p0_w, w0).into_bytes()),
+        (
+            "fig16_recovery_map.svg",
+            Box::new(move || fig16(map, p0_w, w0).into_bytes()),
+        ),
         (
             "fig18_validation.svg",
-            fig18(&report.validation).into_bytes(),
+            Box::new(move || fig18(validation).into_bytes()),
         ),
-        ("fig19_soc.svg", fig19(&soc).into_bytes()),
-        ("em_efficiency_map.svg", em_map_of(report).into_bytes()),
-        ("engine_bsfc_map.svg", bsfc_of(report).into_bytes()),
-    ]
+        (
+            "fig19_soc.svg",
+            Box::new(move || {
+                let soc: Vec<(f64, f64)> =
+                    records.iter().map(|r| (r.time_s, 100.0 * r.soc)).collect();
+                fig19(&soc).into_bytes()
+            }),
+        ),
+        (
+            "em_efficiency_map.svg",
+            Box::new(move || em_map_of(report).into_bytes()),
+        ),
+        (
+            "engine_bsfc_map.svg",
+            Box::new(move || bsfc_of(report).into_bytes()),
+        ),
+    ])
 }
 
 /// The text summary, line by line.
@@ -103,113 +128,6 @@ pub fn text(report: &PowerReport, vehicle: &str, cycle: &str, note: Option<&str>
         ));
     }
     lines
-}
-
-fn braking_points_csv(points: &[BrakingPoint], p0_w: f64, w0: f64) -> Vec<u8> {
-    #[derive(Serialize)]
-    struct Row {
-        time_s: f64,
-        em_speed_rpm: f64,
-        torque_nm: f64,
-        power_kw: f64,
-        inside_characteristic: bool,
-    }
-    let rows: Vec<Row> = points
-        .iter()
-        .map(|p| Row {
-            time_s: p.time_s,
-            em_speed_rpm: p.speed_rad_s / RPM_TO_RAD_S,
-            torque_nm: p.torque_nm,
-            power_kw: p.power_w / 1e3,
-            inside_characteristic: p.power_w <= recoverable_power_w(p0_w, w0, p.speed_rad_s),
-        })
-        .collect();
-    csv_of(&rows)
-}
-
-fn distribution_csv(d: &Distribution) -> Vec<u8> {
-    #[derive(Serialize)]
-    struct Row {
-        speed_rpm_low: f64,
-        speed_rpm_high: f64,
-        power_kw_low: f64,
-        power_kw_high: f64,
-        time_s: f64,
-        density: f64,
-    }
-    let max = d.max_time_s();
-    let mut rows = Vec::new();
-    for (i, row) in d.time_s.iter().enumerate() {
-        for (j, &t) in row.iter().enumerate() {
-            rows.push(Row {
-                speed_rpm_low: i as f64 * SPEED_BIN_RPM,
-                speed_rpm_high: (i + 1) as f64 * SPEED_BIN_RPM,
-                power_kw_low: j as f64 * POWER_BIN_KW,
-                power_kw_high: (j + 1) as f64 * POWER_BIN_KW,
-                time_s: t,
-                density: t / max,
-            });
-        }
-    }
-    csv_of(&rows)
-}
-
-fn recovery_map_csv(map: &RecoveryMap) -> Vec<u8> {
-    #[derive(Serialize)]
-    struct Row {
-        max_power_kw: f64,
-        base_speed_rpm: f64,
-        recovered_share: f64,
-    }
-    let mut rows = Vec::new();
-    for (p, row) in map.max_power_w.iter().zip(&map.share) {
-        for (w, &s) in map.base_speed_rad_s.iter().zip(row) {
-            rows.push(Row {
-                max_power_kw: p / 1e3,
-                base_speed_rpm: w / RPM_TO_RAD_S,
-                recovered_share: s,
-            });
-        }
-    }
-    csv_of(&rows)
-}
-
-fn rows_csv(rows: &[Row]) -> Vec<u8> {
-    #[derive(Serialize)]
-    struct Line {
-        max_power_kw: f64,
-        base_speed_rpm: f64,
-        peak_torque_nm: f64,
-        battery_capacity_ah: f64,
-        pack: String,
-        s: f64,
-        fuel_l_100km: f64,
-        fuel_saving: f64,
-        recovered_share_simulated: f64,
-        recovered_share_eq13: f64,
-        soc_peak_to_peak: f64,
-        cs_energy_change_wh: f64,
-        cs_balanced: bool,
-    }
-    let lines: Vec<Line> = rows
-        .iter()
-        .map(|r| Line {
-            max_power_kw: r.max_power_kw,
-            base_speed_rpm: r.base_speed_rpm,
-            peak_torque_nm: r.peak_torque_nm,
-            battery_capacity_ah: r.battery_capacity_ah,
-            pack: format!("{}s{}p", r.pack_cells_in_series, r.pack_cells_in_parallel),
-            s: r.s,
-            fuel_l_100km: r.fuel_l_100km,
-            fuel_saving: r.fuel_saving,
-            recovered_share_simulated: r.recovered_share_simulated,
-            recovered_share_eq13: r.recovered_share_eq13,
-            soc_peak_to_peak: r.soc_peak_to_peak,
-            cs_energy_change_wh: r.charge_sustaining.ress_energy_change_wh,
-            cs_balanced: r.charge_sustaining.balanced,
-        })
-        .collect();
-    csv_of(&lines)
 }
 
 /// Braking energy per (speed, power) cell of the distribution's grid, Wh.
