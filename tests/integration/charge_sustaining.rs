@@ -6,7 +6,8 @@
 
 use hevsize::cycle::{Cycle, Standard};
 use hevsize::demand::Demand;
-use hevsize::sim::{Manager, Options, Start, simulate};
+use hevsize::ems::dp::{DEFAULT_BAND_WH, DpSettings, solve};
+use hevsize::sim::{Manager, Options, Run, Start, simulate};
 use hevsize::vehicle::Vehicle;
 use hevsize::wltp::charge_sustaining::CsCheck;
 use hevsize::wltp::tuner::charge_sustaining_run;
@@ -84,6 +85,21 @@ fn has_stops(cycle: &Cycle) -> bool {
         > 1
 }
 
+/// The conventional vehicle's run: the engine alone, without the pack's mass (`simulate --ems
+/// ice-only`).
+fn conventional_run(v: &Vehicle, cycle: &Cycle, soc: f64) -> Run {
+    let conventional = Demand::new(v, cycle, 0.0);
+    simulate(
+        v,
+        &conventional,
+        cycle.phases.len(),
+        Manager::IceOnly,
+        Start::new(soc, hevsize::ems::equivalence::Level::Mid),
+        Options::default(),
+    )
+    .expect("the engine alone follows the cycle")
+}
+
 fn check(stem: &str, soc: f64) {
     let v = shipped(stem);
     let mass = v.drive.battery.mass_kg();
@@ -94,18 +110,7 @@ fn check(stem: &str, soc: f64) {
         let cs = CsCheck::of_run(&tuned.run, &demand, &cycle);
         assert!(cs.balanced, "{stem} on {}: {cs:?}", cycle.name);
         assert!(cs.break_off, "{stem} on {}: {cs:?}", cycle.name);
-        // The conventional vehicle: the engine alone, without the pack's mass (`simulate --ems
-        // ice-only`).
-        let conventional = Demand::new(&v, &cycle, 0.0);
-        let ice = simulate(
-            &v,
-            &conventional,
-            cycle.phases.len(),
-            Manager::IceOnly,
-            Start::new(soc, hevsize::ems::equivalence::Level::Mid),
-            Options::default(),
-        )
-        .expect("the engine alone follows the cycle");
+        let ice = conventional_run(&v, &cycle, soc);
         if !has_stops(&cycle) {
             continue;
         }
@@ -128,4 +133,56 @@ fn the_mild_hybrid_sustains_charge_on_every_cycle() {
 #[test]
 fn the_plug_in_sustains_charge_on_every_cycle_from_its_sustaining_level() {
     check("p2_phev", 0.25);
+}
+
+/// Where the hybrid burns more than the conventional vehicle (steady cruise; the plug-in on the
+/// HWFET), no
+/// energy manager can do better: the global optimum of the same plant (`--ems dp`, ending at
+/// its start SoC) burns more too, and the tuned ECMS is within 1 % of it. The P2 machine turns
+/// with the shaft and its no-load (iron and windage) losses are paid at zero torque (the MHEV's
+/// 23 kW machine loses about 0.8 kW at 1400 rpm by its Table 6 loss split), while these cycles
+/// brake little; the pack's mass adds the rest.
+#[test]
+fn on_cruise_even_the_optimum_burns_more_than_the_engine_alone() {
+    let cruise = || vec![steady(50.0, 1.0), steady(120.0, 0.4)];
+    let hwfet = Cycle::load("hwfet").expect("built in");
+    // the mild hybrid burns less than the engine alone on the HWFET (its one braking to stop)
+    let phev_cycles = cruise().into_iter().chain([hwfet]).collect();
+    for (stem, soc, cycles) in [("p2_mhev", 0.55, cruise()), ("p2_phev", 0.25, phev_cycles)] {
+        let v = shipped(stem);
+        for cycle in cycles {
+            let demand = Demand::new(&v, &cycle, v.drive.battery.mass_kg());
+            let settings = DpSettings {
+                soc_points: 401,
+                band_wh: DEFAULT_BAND_WH,
+                end_soc_min: soc,
+            };
+            let optimum = solve(&v, &demand, soc, settings).expect("the DP finds a policy");
+            let replay = simulate(
+                &v,
+                &demand,
+                cycle.phases.len(),
+                Manager::Replay(&optimum.splits),
+                Start::new(soc, hevsize::ems::equivalence::Level::Mid),
+                Options::default(),
+            )
+            .expect("the replay runs");
+            let ice = conventional_run(&v, &cycle, soc);
+            let tuned = charge_sustaining_run(&v, &cycle, &demand, soc, false).expect("balances");
+            let (dp_g, ice_g, ecms_g) = (
+                replay.totals.fuel_g,
+                ice.totals.fuel_g,
+                tuned.run.totals.fuel_g,
+            );
+            let at = format!("{stem} on {}", cycle.name);
+            assert!(
+                dp_g > ice_g,
+                "{at}: DP {dp_g:.1} g, engine alone {ice_g:.1} g"
+            );
+            assert!(
+                (ecms_g / dp_g - 1.0).abs() < 0.01,
+                "{at}: ECMS {ecms_g:.1} g, DP {dp_g:.1} g"
+            );
+        }
+    }
 }
