@@ -136,12 +136,11 @@ fn the_plug_in_sustains_charge_on_every_cycle_from_its_sustaining_level() {
 }
 
 /// Where the hybrid burns more than the conventional vehicle (steady cruise; the plug-in on the
-/// HWFET), no
-/// energy manager can do better: the global optimum of the same plant (`--ems dp`, ending at
-/// its start SoC) burns more too, and the tuned ECMS is within 1 % of it. The P2 machine turns
-/// with the shaft and its no-load (iron and windage) losses are paid at zero torque (the MHEV's
-/// 23 kW machine loses about 0.8 kW at 1400 rpm by its Table 6 loss split), while these cycles
-/// brake little; the pack's mass adds the rest.
+/// HWFET), no energy manager can do better: the global optimum of the same plant (`--ems dp`,
+/// ending at its start SoC) burns more too, and the tuned ECMS is within 1 % of it. The P2
+/// machine turns with the shaft and its no-load (iron and windage) losses are paid at zero
+/// torque (the MHEV's 23 kW machine loses 0.77 kW at the 1372 rpm of 50 km/h in 6th, by its
+/// Table 6 loss split), while these cycles brake little; the pack's mass adds the rest.
 #[test]
 fn on_cruise_even_the_optimum_burns_more_than_the_engine_alone() {
     let cruise = || vec![steady(50.0, 1.0), steady(120.0, 0.4)];
