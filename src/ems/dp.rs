@@ -269,7 +269,8 @@ struct Problem<'a> {
 impl Problem<'_> {
     /// The DP on `points` over the band `span` widened by `half_width` either side (with the
     /// start and target SoCs, clamped to the window), the widening doubled until the
-    /// trajectory stays two grid spacings clear of every band edge that is not the window's.
+    /// trajectory stays two grid spacings clear of every band edge that is not the window's
+    /// (a doubling clamps the band to the window at last, so this ends).
     fn widening(
         &self,
         span: (f64, f64),
@@ -292,10 +293,12 @@ impl Problem<'_> {
                 self.target,
                 grid,
             )?;
+            // An edge counts only where the band can still grow: where it is not yet clamped
+            // to the window (the grid's own ends, moved in to a node, may stop short of it).
             let (least, greatest) = solution.soc_range;
             let margin = 2.0 * grid.spacing;
-            let at_edge = (grid.soc_min > battery.soc_min && least < grid.soc_min + margin)
-                || (grid.soc_max < battery.soc_max && greatest > grid.soc_max - margin);
+            let at_edge = (lo > battery.soc_min && least < grid.soc_min + margin)
+                || (hi < battery.soc_max && greatest > grid.soc_max - margin);
             if !at_edge {
                 solution.widenings = widenings;
                 return Ok(solution);

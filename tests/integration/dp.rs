@@ -246,6 +246,32 @@ fn dp_sustains_charge_on_the_wltc_and_other_cycles() {
 }
 
 #[test]
+fn dp_from_the_top_of_the_window_ends_and_balances() {
+    // The plug-in's spec starts at soc_max (0.95): the band is clamped to the window at its top
+    // from the start, and a target just below the top (where the tuned ECMS ends, 0.949967 on
+    // the WLTC) puts the grid's last node below soc_max. The band used to be doubled for ever
+    // there; it is no longer widened where the window clamps it.
+    let v = load("p2_phev");
+    let cycle = Cycle::wltc_class3b();
+    let demand = Demand::new(&v, &cycle, v.drive.battery.mass_kg());
+    let top = v.drive.battery.soc_max;
+    assert_eq!(top, 0.95);
+    for target in [top, 0.949967] {
+        let solution = dp(&v, &demand, top, target, 101);
+        assert!(solution.widenings <= 4, "{target}: {}", solution.widenings);
+        // the band reaches the top, up to the grid's last node
+        assert!(top - solution.band.1 <= solution.soc_spacing, "{target}");
+        let run = replay(&v, &demand, &cycle, top, &solution);
+        // Ending at the top exactly would take a last step landing on soc_max to the bit: the
+        // run ends a hair below (within the balance criterion), and at or above a lower target.
+        assert!(CsCheck::of_run(&run, &demand, &cycle).balanced, "{target}");
+        if target < top {
+            assert!(run.end.soc >= target, "{target}: ends at {}", run.end.soc);
+        }
+    }
+}
+
+#[test]
 fn simulate_ems_dp_writes_the_report_with_the_ecms_gap() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
