@@ -1,6 +1,6 @@
 //! The torque-split candidates of one step for the DP, with what each costs: the ECMS's own
-//! candidates (`ems::ecms`, eq. 10), enumerated once per step and independent of the
-//! SoC. What depends on the SoC (the battery current of eq. 6-7, its limits and the SoC window)
+//! candidates (enumerated by `ems::candidates`, eq. 10, as the ECMS enumerates them), once per
+//! step and independent of the SoC. What depends on the SoC (the battery current of eq. 6-7, its limits and the SoC window)
 //! is checked per SoC by [`Candidate::next_soc`].
 //!
 //! As in the ECMS, each step's candidates come in two tiers: the primary ones, and the fallbacks
@@ -9,6 +9,7 @@
 
 use crate::demand::{StepDemand, StepKind};
 use crate::ems::Split;
+use crate::ems::candidates::Candidates;
 use crate::powertrain::battery::Battery;
 use crate::powertrain::transmission::Converter;
 use crate::vehicle::Vehicle;
@@ -98,59 +99,42 @@ impl Builder<'_> {
         });
     }
 
-    /// The engine's full load at a speed, zero where it cannot run (as the ECMS's).
-    fn engine_full_load_nm(&self, w: f64) -> f64 {
-        let engine = &self.vehicle.engine;
-        if w >= engine.idle_speed_rad_s && w <= engine.max_speed_rad_s() {
-            engine.max_torque_nm(w)
-        } else {
-            0.0
+    /// Adds the ECMS's engine-on candidates of `step` (eq. 10: the engine alone, the EM's grid
+    /// across its envelope, the EM giving what the engine's full load leaves).
+    fn engine_on(&mut self, grid: &Candidates, step: &StepDemand) {
+        for split in grid.engine_on(step, true) {
+            self.push(split, step.shaft_speed_rad_s);
         }
     }
+}
 
-    /// Engine on, K0 closed at speed `w`: `T_ICE = T_req - T_EM` within the engine's full load
-    /// and the EM envelope (eq. 10), for EM torques at zero, on the ECMS's grid across the
-    /// envelope, and at the engine's full load.
-    fn engine_on(&mut self, t_req: f64, w: f64) {
-        let ice_max = self.engine_full_load_nm(w);
-        if ice_max <= 0.0 {
-            return;
-        }
-        let em_max = self.vehicle.drive.motor.max_torque_nm(w);
-        let n = self.vehicle.drive.ecms.torque_grid_points;
-        let grid = (0..n).map(|k| -em_max + 2.0 * em_max * k as f64 / (n - 1) as f64);
-        for t_em in std::iter::once(0.0)
-            .chain(grid)
-            .chain(std::iter::once(t_req - ice_max))
-        {
-            let t_ice = t_req - t_em;
-            if (0.0..=ice_max).contains(&t_ice) && t_em.abs() <= em_max {
-                self.push(
-                    Split {
-                        engine_on: true,
-                        engine_torque_nm: t_ice,
-                        em_torque_nm: t_em,
-                    },
-                    w,
-                );
-            }
-        }
+/// The ECMS's candidate enumeration (`ems::candidates`) for this vehicle.
+fn ecms_grid(vehicle: &Vehicle) -> Candidates<'_> {
+    let drive = &vehicle.drive;
+    Candidates {
+        engine: &vehicle.engine,
+        motor: &drive.motor,
+        battery: &drive.battery,
+        auxiliary_power_w: vehicle.auxiliary.battery_power_w(),
+        torque_grid_points: drive.ecms.torque_grid_points,
+        electric_drive_max_speed_m_s: drive.ecms.electric_drive_max_speed_m_s,
     }
 }
 
 /// The candidates of one step (see the module docs).
 pub fn step_candidates(vehicle: &Vehicle, step: &StepDemand) -> StepCandidates {
+    let grid = ecms_grid(vehicle);
     let mut b = Builder {
         vehicle,
         step,
         out: Vec::new(),
     };
     let off = Split::OFF;
-    let t_req = step.shaft_torque_nm;
     let w = step.shaft_speed_rad_s;
     let primary;
     if step.kind == StepKind::Standstill || step.converter == Converter::Open {
-        // Everything off (the EM spinning idle if the shaft turns); at the floor, idle charging.
+        // Everything off (the EM spinning idle if the shaft turns); at the floor, idle charging:
+        // the engine at idle with K0 closed, as the ECMS offers it.
         let w_off = if step.kind == StepKind::Standstill {
             0.0
         } else {
@@ -158,18 +142,21 @@ pub fn step_candidates(vehicle: &Vehicle, step: &StepDemand) -> StepCandidates {
         };
         b.push(off, w_off);
         primary = b.out.len();
-        b.engine_on(0.0, vehicle.engine.idle_speed_rad_s);
+        let idling = StepDemand {
+            kind: StepKind::Traction,
+            shaft_speed_rad_s: vehicle.engine.idle_speed_rad_s,
+            shaft_torque_nm: 0.0,
+            ..*step
+        };
+        b.engine_on(&grid, &idling);
     } else if step.kind == StepKind::Braking {
-        if t_req == 0.0 {
+        if step.shaft_torque_nm == 0.0 {
             b.push(off, w);
             primary = b.out.len();
         } else {
             // Regeneration with K0 open, from the strongest the EM allows to none; at the floor,
             // the engine runs with K0 closed and the EM charges.
-            let n = vehicle.drive.ecms.torque_grid_points;
-            let t_lo = t_req.max(-vehicle.drive.motor.max_torque_nm(w));
-            for k in 0..n {
-                let t_em = t_lo * (1.0 - k as f64 / (n - 1) as f64);
+            for t_em in grid.regen_em_torques_nm(step) {
                 b.push(
                     Split {
                         em_torque_nm: t_em,
@@ -179,23 +166,15 @@ pub fn step_candidates(vehicle: &Vehicle, step: &StepDemand) -> StepCandidates {
                 );
             }
             primary = b.out.len();
-            b.engine_on(t_req, w);
+            b.engine_on(&grid, step);
         }
     } else {
         // Traction: the EM alone with K0 open (up to the pure-electric speed limit), and the
         // engine with the EM's grid.
-        if t_req <= vehicle.drive.motor.max_torque_nm(w)
-            && step.speed_m_s <= vehicle.drive.ecms.electric_drive_max_speed_m_s
-        {
-            b.push(
-                Split {
-                    em_torque_nm: t_req,
-                    ..off
-                },
-                w,
-            );
+        if let Some(split) = grid.electric(step) {
+            b.push(split, w);
         }
-        b.engine_on(t_req, w);
+        b.engine_on(&grid, step);
         primary = b.out.len();
     }
     StepCandidates {
