@@ -2,6 +2,7 @@
 
 use hevsize::cycle::Standard;
 use hevsize::report::cycle_info::CycleInfo;
+use hevsize::report::precision::rounded_json;
 
 use super::{Failure, to_json};
 use crate::cli::CyclesArgs;
@@ -17,7 +18,7 @@ fn listed(standard: Standard) -> CycleInfo {
 pub fn run(args: &CyclesArgs) -> Result<(), Failure> {
     let list: Vec<CycleInfo> = Standard::ALL.into_iter().map(listed).collect();
     if args.json {
-        outln!("{}", to_json(&list));
+        outln!("{}", to_json(&rounded_json(&list)));
         return Ok(());
     }
     outln!(

@@ -2,6 +2,7 @@
 //! `--json`, as data.
 
 use hevsize::cycle::Cycle;
+use hevsize::report::precision::rounded_json;
 use hevsize::report::validate::{text, understood};
 
 use super::{Failure, to_json};
@@ -13,7 +14,7 @@ pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
     let file = args.vehicle.display().to_string();
     let u = understood(&file, &v, cycle.as_ref());
     if args.json {
-        outln!("{}", to_json(&u));
+        outln!("{}", to_json(&rounded_json(&u)));
         return Ok(());
     }
     for line in text(&u) {

@@ -204,3 +204,33 @@ fn no_report_file_holds_float_noise() {
         noisy[..noisy.len().min(20)].join("\n")
     );
 }
+
+#[test]
+fn no_json_on_stdout_holds_float_noise() {
+    // The data commands' `--json` (the report commands' is their summary, scanned above).
+    let outputs: [&[&str]; 3] = [
+        &["validate", "--json", "--vehicle", "vehicles/p2_phev.toml"],
+        &["validate", "--json", "--vehicle", "vehicles/p2_mhev.toml"],
+        &["cycles", "--json"],
+    ];
+    let mut noisy = Vec::new();
+    for args in outputs {
+        let out = Command::cargo_bin("hevsize")
+            .unwrap()
+            .current_dir(crate::repo_root())
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{args:?}");
+        let text = String::from_utf8(out.stdout).unwrap();
+        serde_json::from_str::<serde_json::Value>(&text).expect("valid JSON");
+        for (n, line) in text.lines().enumerate() {
+            for number in decimals(line) {
+                if let Some(why) = noise(number) {
+                    noisy.push(format!("{args:?} line {}: {number} ({why})", n + 1));
+                }
+            }
+        }
+    }
+    assert!(noisy.is_empty(), "{}", noisy.join("\n"));
+}

@@ -164,6 +164,10 @@ pub fn round_to(resolution: Resolution, value: f64) -> f64 {
         return 0.0;
     };
     let rounded = decimal::to_significant(value, significant);
+    if rounded.is_infinite() {
+        // Rounded up past f64::MAX (15 digits of 1.7976931348623157e308): the value as it is.
+        return value;
+    }
     if rounded == 0.0 { 0.0 } else { rounded }
 }
 
@@ -208,6 +212,33 @@ pub fn round_tree(value: &mut toml::Value) {
         }
     }
     walk(value, None);
+}
+
+/// `value` serialised as JSON, every float rounded by the name of its key, or of the nearest
+/// enclosing key that names a quantity (as [`round_tree`]); `null`s stay (`validate --json`
+/// says "not stated" with one), integers stay integers.
+pub fn rounded_json<T: Serialize + ?Sized>(value: &T) -> serde_json::Value {
+    fn walk(value: &mut serde_json::Value, enclosing: Option<Resolution>) {
+        match value {
+            serde_json::Value::Number(n) if n.is_f64() => {
+                let f = n.as_f64().expect("an f64 number");
+                let rounded = round_to(enclosing.unwrap_or(DEFAULT), f);
+                if let Some(r) = serde_json::Number::from_f64(rounded) {
+                    *n = r;
+                }
+            }
+            serde_json::Value::Array(items) => items.iter_mut().for_each(|v| walk(v, enclosing)),
+            serde_json::Value::Object(map) => {
+                for (key, v) in map.iter_mut() {
+                    walk(v, resolution_of(key).or(enclosing));
+                }
+            }
+            _ => {}
+        }
+    }
+    let mut tree = serde_json::to_value(value).expect("reports are trees of numbers and text");
+    walk(&mut tree, None);
+    tree
 }
 
 /// A report (a summary, a table's row) as a tree of its keys in their order, every float rounded
@@ -264,6 +295,28 @@ mod tests {
         assert_eq!(step("brake_torque_nm", -1.1368683772161603e-13), 1e-3);
         // a relative quantity has no residue
         assert_eq!(round("energy_balance_error", 1e-300), 1e-300);
+    }
+
+    #[test]
+    fn the_largest_floats_stay_finite() {
+        assert_eq!(round("x_kw", f64::MAX), f64::MAX);
+        assert_eq!(round("x_kw", -f64::MAX), -f64::MAX);
+        assert_eq!(round("other", 1.7976931348623e308), 1.79769e308);
+    }
+
+    #[test]
+    fn json_trees_round_by_key_and_keep_nulls_and_integers() {
+        let tree = rounded_json(&serde_json::json!({
+            "soc": 0.30000000000000004,
+            "cells": 16,
+            "grid_chargeable": null,
+            "losses_kwh": {"engine": 1.396098229742393},
+            "gears": [{"ratio": 4.6999999999999993}],
+        }));
+        assert_eq!(
+            tree.to_string(),
+            r#"{"cells":16,"gears":[{"ratio":4.7}],"grid_chargeable":null,"losses_kwh":{"engine":1.3961},"soc":0.3}"#
+        );
     }
 
     #[test]
