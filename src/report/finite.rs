@@ -33,9 +33,10 @@ pub fn first_non_finite(file: &str, contents: &[u8]) -> Option<NonFinite> {
     Some(found(quantity, &value))
 }
 
-/// Whether the bytes hold `nan` or `inf` in any case: every text that parses to a non-finite
-/// number does, so a file without either is finite without being parsed (most report files, and
-/// a large figure in a fraction of the parse's time).
+/// Whether the bytes may hold a number that is not finite: `nan` or `inf` in any case, or an
+/// exponent of three digits or more (`1e309` parses as infinity). Every text that parses to a
+/// non-finite f64 has one of these, so a file without any is finite without being parsed (most
+/// report files, and a large figure in a fraction of the parse's time).
 fn may_hold_non_finite(contents: &[u8]) -> bool {
     contents.iter().enumerate().any(|(k, &b)| {
         let starts = |word: &[u8]| {
@@ -43,7 +44,18 @@ fn may_hold_non_finite(contents: &[u8]) -> bool {
                 .get(k..k + word.len())
                 .is_some_and(|w| w.eq_ignore_ascii_case(word))
         };
-        matches!(b | 0x20, b'n' | b'i') && (starts(b"nan") || starts(b"inf"))
+        match b | 0x20 {
+            b'n' | b'i' => starts(b"nan") || starts(b"inf"),
+            b'e' => {
+                let rest = &contents[k + 1..];
+                let digits = rest
+                    .strip_prefix(b"+")
+                    .or(rest.strip_prefix(b"-"))
+                    .unwrap_or(rest);
+                digits.iter().take(3).filter(|d| d.is_ascii_digit()).count() == 3
+            }
+            _ => false,
+        }
     })
 }
 
@@ -139,12 +151,24 @@ mod tests {
 
     #[test]
     fn only_texts_with_nan_or_inf_are_looked_into() {
-        assert!(!may_hold_non_finite(b"time_s,soc\n1,0.5\n2,1e308\n"));
+        assert!(!may_hold_non_finite(b"time_s,soc\n1,0.5\n2,1e30\n"));
+        assert!(may_hold_non_finite(b"x_kw\n1e309\n"));
         for word in ["nan", "NaN", "-inf", "+Infinity", "INF", "x,iNf"] {
             assert!(may_hold_non_finite(word.as_bytes()), "{word}");
         }
-        // every spelling f64 parses as non-finite holds one of the two words
-        for token in ["nan", "NAN", "inf", "-inf", "+inf", "infinity", "-Infinity"] {
+        // every spelling f64 parses as non-finite holds one of the two words or a long
+        // exponent
+        for token in [
+            "nan",
+            "NAN",
+            "inf",
+            "-inf",
+            "+inf",
+            "infinity",
+            "-Infinity",
+            "1e309",
+            "-2E+400",
+        ] {
             assert!(!token.parse::<f64>().unwrap().is_finite());
             assert!(may_hold_non_finite(token.as_bytes()), "{token}");
         }
@@ -169,6 +193,8 @@ mod tests {
         assert_eq!(e.quantity, "column `soc` in data row 2");
         let e = first_non_finite("trace.csv", b"time_s,soc\n1,inf\n").unwrap();
         assert_eq!(e.value, "inf");
+        let e = first_non_finite("t.csv", b"x_kw\n1e309\n").unwrap();
+        assert_eq!(e.quantity, "column `x_kw` in data row 1");
     }
 
     #[test]
