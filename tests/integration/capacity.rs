@@ -174,7 +174,7 @@ fn sweep_rows_follow_table_4_trends() {
     let co2: Vec<f64> = rows.iter().map(|r| num(&r["co2_weighted_g_km"])).collect();
     assert!(range.windows(2).all(|w| w[1] > w[0]), "{range:?}");
     assert!(co2.windows(2).all(|w| w[1] < w[0]), "{co2:?}");
-    assert!(num(get(s, "range_fit_km_per_kwh.r_squared")) >= 0.99);
+    assert!(num(get(s, "range_fit.r_squared")) >= 0.99);
     // The cumulative UF is phi(R_CDA) of REFERENCE.md's curve.
     let eu_2017 = hevsize::wltp::utility_factor::UtilityFactor::eu_2017();
     for r in rows {

@@ -35,10 +35,10 @@ pub(super) fn braking_points_csv(points: &[BrakingPoint], p0_w: f64, w0: f64) ->
 pub(super) fn distribution_csv(d: &Distribution) -> Vec<u8> {
     #[derive(Serialize)]
     struct Row {
-        speed_rpm_low: f64,
-        speed_rpm_high: f64,
-        power_kw_low: f64,
-        power_kw_high: f64,
+        speed_low_rpm: f64,
+        speed_high_rpm: f64,
+        power_low_kw: f64,
+        power_high_kw: f64,
         time_s: f64,
         density: f64,
     }
@@ -47,10 +47,10 @@ pub(super) fn distribution_csv(d: &Distribution) -> Vec<u8> {
     for (i, row) in d.time_s.iter().enumerate() {
         for (j, &t) in row.iter().enumerate() {
             rows.push(Row {
-                speed_rpm_low: i as f64 * SPEED_BIN_RPM,
-                speed_rpm_high: (i + 1) as f64 * SPEED_BIN_RPM,
-                power_kw_low: j as f64 * POWER_BIN_KW,
-                power_kw_high: (j + 1) as f64 * POWER_BIN_KW,
+                speed_low_rpm: i as f64 * SPEED_BIN_RPM,
+                speed_high_rpm: (i + 1) as f64 * SPEED_BIN_RPM,
+                power_low_kw: j as f64 * POWER_BIN_KW,
+                power_high_kw: (j + 1) as f64 * POWER_BIN_KW,
                 time_s: t,
                 density: t / max,
             });

@@ -23,6 +23,8 @@
 //! | vehicle speed | `_kmh` | 3 decimals |
 //! | distance | `_km` | 6 decimals (1 mm) |
 //! | time | `_s` | 3 decimals (1 ms) |
+//! | angular and linear speed | `_rad_s`, `_m_s` | 3 decimals |
+//! | a rate per second (a controller gain) | `_per_s` | 6 significant digits |
 //! | mass | `_kg` | 3 decimals (1 g) |
 //! | current, voltage | `_a`, `_v` | 3 decimals |
 //! | charge | `_ah` | 3 decimals |
@@ -70,7 +72,7 @@ pub const DEFAULT: Resolution = Resolution::Significant(6);
 const MAX_SIGNIFICANT: i32 = 15;
 
 /// Resolutions by unit suffix, the most specific suffix first.
-const BY_UNIT: [(&str, Resolution); 22] = [
+const BY_UNIT: [(&str, Resolution); 25] = [
     ("_l_100km", Resolution::Decimals(4)),
     ("_g_km", Resolution::Decimals(3)),
     ("_wh_km", Resolution::Decimals(3)),
@@ -92,6 +94,9 @@ const BY_UNIT: [(&str, Resolution); 22] = [
     ("_c_rate", Resolution::Decimals(3)),
     ("_percent", Resolution::Decimals(3)),
     ("_g", Resolution::Decimals(3)),
+    ("_per_s", DEFAULT),
+    ("_rad_s", Resolution::Decimals(3)),
+    ("_m_s", Resolution::Decimals(3)),
     ("_s", Resolution::Decimals(3)),
 ];
 
@@ -349,6 +354,11 @@ mod tests {
         );
         assert_eq!(
             resolution_of("fuel_at_ecms_end_soc_g"),
+            Some(Resolution::Decimals(3))
+        );
+        assert_eq!(resolution_of("ki_per_s"), Some(DEFAULT));
+        assert_eq!(
+            resolution_of("shaft_speed_rad_s"),
             Some(Resolution::Decimals(3))
         );
         assert_eq!(resolution_of("band_soc_max"), Some(FRACTION));

@@ -110,7 +110,7 @@ pub struct CapacityReport {
     pub wltp: OvcResults,
     /// R_CDA against capacity over the sweep (paper: linear).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub range_fit_km_per_kwh: Option<LinearFit>,
+    pub range_fit: Option<RangeFit>,
     pub sweep: Vec<CapacityRow>,
     /// Eq. 1-5 under each curve, on the same simulations.
     pub by_utility_factor: Vec<CurveResult>,
@@ -136,6 +136,24 @@ pub struct CapacityReport {
 }
 
 /// The target sizing and the sweep's weighted CO2 under one curve.
+/// The straight line `R_CDA = slope E + intercept` through the sweep, with its units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RangeFit {
+    pub slope_km_per_kwh: f64,
+    pub intercept_km: f64,
+    pub r_squared: f64,
+}
+
+impl From<LinearFit> for RangeFit {
+    fn from(f: LinearFit) -> Self {
+        RangeFit {
+            slope_km_per_kwh: f.slope,
+            intercept_km: f.intercept,
+            r_squared: f.r_squared,
+        }
+    }
+}
+
 #[derive(Debug, Clone, Serialize)]
 pub struct CurveResult {
     pub utility_factor: String,
@@ -308,7 +326,7 @@ pub fn run(
         },
         pack,
         wltp: target.test.results.clone(),
-        range_fit_km_per_kwh: linear_fit(&range_points),
+        range_fit: linear_fit(&range_points).map(RangeFit::from),
         sweep: rows,
         by_utility_factor,
         notes: grid_charge_note(vehicle.drive.grid_chargeable)
