@@ -42,7 +42,10 @@
 //! resolution's step ([`RESIDUE`]): below that a number is the residue of float arithmetic (an
 //! f64 carries 16 digits: torques of 1000 N m that cancel leave 1e-13 N m), not a quantity, and
 //! is written `0`. No number is written with more than 15 significant digits (what an f64 holds
-//! exactly). Zero is written `0`, never `-0`. Integers (counts, cell numbers) are written as
+//! exactly). The residue rule is absolute, per quantity: a residue of large cancelling terms
+//! above a millionth of the step (none in today's reports: no written value but the energy
+//! balance error has five leading zeros) is written as the small number it is. Zero is written
+//! `0`, never `-0`. Integers (counts, cell numbers) are written as
 //! they are; only floats are rounded. A rounded number is the f64 nearest the
 //! rounded decimal, so writing it in its shortest form gives that decimal exactly, and rounding
 //! it again gives it back (a report read back and written again, as `merge` does, is unchanged).
