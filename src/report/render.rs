@@ -22,11 +22,22 @@ mod tests {
     #[test]
     fn the_order_is_kept_whatever_the_threads() {
         let texts: Vec<String> = (0..64).map(|k| "x".repeat(k * 1000)).collect();
-        let files: Vec<Render> = texts
-            .iter()
-            .map(|t| -> Render { ("f", Box::new(move || t.clone().into_bytes())) })
-            .collect();
-        let lengths: Vec<usize> = render_all(files).iter().map(|(_, b)| b.len()).collect();
-        assert_eq!(lengths, (0..64).map(|k| k * 1000).collect::<Vec<_>>());
+        let expected: Vec<usize> = (0..64).map(|k| k * 1000).collect();
+        for threads in [1, 2, 4] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let files: Vec<Render> = texts
+                .iter()
+                .map(|t| -> Render { ("f", Box::new(move || t.clone().into_bytes())) })
+                .collect();
+            let lengths: Vec<usize> = pool
+                .install(|| render_all(files))
+                .iter()
+                .map(|(_, b)| b.len())
+                .collect();
+            assert_eq!(lengths, expected, "{threads} threads");
+        }
     }
 }

@@ -102,3 +102,62 @@ pub fn trace_csv<'a>(cycle: &Cycle, runs: impl IntoIterator<Item = &'a [StepReco
     write_trace(&mut w, cycle, runs).expect("writing CSV to memory does not fail");
     w.into_inner().expect("an in-memory writer flushes")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ems::Mode;
+
+    #[test]
+    fn every_value_is_under_its_column() {
+        // One step with a distinct value for every column, read back by the header's names and
+        // written to its column's resolution (1 decimal for rpm, 3 for N m, A, V and km/h, 5
+        // for g/s and s, 6 for the SoC and km): the resolutions are bound by position, so a
+        // column list and a record out of step show here.
+        let cycle = Cycle::parse_csv("two", "time_s,speed_kmh\n0,0\n1,36\n").unwrap();
+        let record = StepRecord {
+            time_s: 1.0,
+            speed_m_s: 10.012_345_6,
+            phase: 0,
+            gear: 3,
+            mode: Mode::Assist,
+            engine_speed_rad_s: 1100.2626 * RPM_TO_RAD_S,
+            engine_torque_nm: 120.51234,
+            em_speed_rad_s: 2200.1449 * RPM_TO_RAD_S,
+            em_torque_nm: 35.25678,
+            brake_torque_nm: -7.54321,
+            fuel_rate_g_s: 0.875_432_1,
+            battery_current_a: 41.123456,
+            battery_voltage_v: 351.54321,
+            soc: 0.625_123_45,
+            s: 2.751_234_5,
+        };
+        let text = String::from_utf8(trace_csv(&cycle, [[record].as_slice()])).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        assert_eq!(header, TRACE_COLUMNS);
+        let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let at = |name: &str| row[header.iter().position(|h| *h == name).unwrap()];
+        let expected = [
+            ("cycle", "1"),
+            ("time_s", "1"),
+            ("speed_kmh", "36.044"),
+            ("gear", "3"),
+            ("mode", Mode::Assist.name()),
+            ("engine_speed_rpm", "1100.3"),
+            ("engine_torque_nm", "120.512"),
+            ("em_speed_rpm", "2200.1"),
+            ("em_torque_nm", "35.257"),
+            ("brake_torque_nm", "-7.543"),
+            ("fuel_rate_g_s", "0.87543"),
+            ("battery_current_a", "41.123"),
+            ("battery_voltage_v", "351.543"),
+            ("soc", "0.625123"),
+            ("s", "2.75123"),
+            ("distance_km", "0.010012"),
+        ];
+        for (name, value) in expected {
+            assert_eq!(at(name), value, "{name}");
+        }
+    }
+}

@@ -395,17 +395,20 @@ fn validate_accepts_the_shipped_specs() {
 }
 
 #[test]
-fn same_inputs_same_bytes() {
-    let first = simulate("p2_mhev", &["--tune-cs"]);
-    let second = simulate("p2_mhev", &["--tune-cs"]);
-    assert!(
-        first.summary_text == second.summary_text,
-        "summary.toml differs between two runs"
-    );
-    assert!(
-        first.trace == second.trace,
-        "trace.csv differs between two runs"
-    );
+fn same_bytes_with_one_and_two_threads() {
+    // Every file, the figures rendered side by side included.
+    let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    for (dir, threads) in [(&a, "1"), (&b, "2")] {
+        hevsize()
+            .env("RAYON_NUM_THREADS", threads)
+            .args(["simulate", "--tune-cs", "--vehicle"])
+            .arg(vehicle("p2_mhev"))
+            .arg("--out")
+            .arg(dir.path())
+            .assert()
+            .success();
+    }
+    crate::assert_same_reports(a.path(), b.path(), 5);
 }
 
 /// Checks a WLTC trace: header, 1800 rows of 17 fields, no NaN, time and distance.
