@@ -314,12 +314,14 @@ mod tests {
 
     #[test]
     fn json_trees_round_by_key_and_keep_nulls_and_integers() {
+        let ratio = 0.47 * 10.0; // 4.699999999999999
+        assert_ne!(ratio, 4.7);
         let tree = rounded_json(&serde_json::json!({
             "soc": 0.30000000000000004,
             "cells": 16,
             "grid_chargeable": null,
             "losses_kwh": {"engine": 1.396098229742393},
-            "gears": [{"ratio": 4.6999999999999993}],
+            "gears": [{"ratio": ratio}],
         }));
         assert_eq!(
             tree.to_string(),
