@@ -91,6 +91,9 @@ impl Engine {
     }
 
     /// As `fuel_rate_g_s`, with the map's speed weights already found by `Table2::row_at`.
+    /// Never negative (the map's values are checked to be, and every path below scales them by
+    /// non-negative factors): the ECMS skips the lookup of a candidate whose electric part alone
+    /// cannot win, which relies on it.
     #[inline]
     pub fn fuel_rate_on_row_g_s(&self, row: (usize, f64), speed_rad_s: f64, torque_nm: f64) -> f64 {
         let map = &self.fuel_map_g_s;
