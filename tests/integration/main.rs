@@ -13,6 +13,7 @@ mod fuel_map_csv;
 mod golden;
 mod grid_charge;
 mod init;
+mod json;
 mod layout;
 mod manager_seam;
 mod misses;
