@@ -4,6 +4,7 @@ mod bad_input;
 mod capacity;
 mod cd_cs_ground;
 mod charge_sustaining;
+mod csv_units;
 mod cycles;
 mod dp;
 mod figures;
