@@ -6,7 +6,6 @@
 
 use hevsize::cycle::{Cycle, Standard};
 use hevsize::demand::Demand;
-use hevsize::ems::dp::{DEFAULT_BAND_WH, DpSettings, solve};
 use hevsize::sim::{Manager, Options, Run, Start, simulate};
 use hevsize::vehicle::Vehicle;
 use hevsize::wltp::charge_sustaining::CsCheck;
@@ -151,21 +150,8 @@ fn on_cruise_even_the_optimum_burns_more_than_the_engine_alone() {
         let v = shipped(stem);
         for cycle in cycles {
             let demand = Demand::new(&v, &cycle, v.drive.battery.mass_kg());
-            let settings = DpSettings {
-                soc_points: 401,
-                band_wh: DEFAULT_BAND_WH,
-                end_soc_min: soc,
-            };
-            let optimum = solve(&v, &demand, soc, settings).expect("the DP finds a policy");
-            let replay = simulate(
-                &v,
-                &demand,
-                cycle.phases.len(),
-                Manager::Replay(&optimum.splits),
-                Start::new(soc, hevsize::ems::equivalence::Level::Mid),
-                Options::default(),
-            )
-            .expect("the replay runs");
+            let optimum = crate::dp::dp(&v, &demand, soc, soc, 401);
+            let replay = crate::dp::replay(&v, &demand, &cycle, soc, &optimum);
             let ice = conventional_run(&v, &cycle, soc);
             let tuned = charge_sustaining_run(&v, &cycle, &demand, soc, false).expect("balances");
             let (dp_g, ice_g, ecms_g) = (

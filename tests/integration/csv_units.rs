@@ -1,10 +1,6 @@
 //! Every CSV column a command writes carries its unit in its name, or is one of the unitless
 //! columns the README's "Report columns" section names and explains (issue 13).
 
-use std::path::Path;
-
-use assert_cmd::Command;
-
 /// The README's unit suffixes (`_kmh`) and its documented unitless names (`soc`; `name*` for a
 /// family), from the "Report columns" section.
 fn documented() -> (Vec<String>, Vec<String>) {
@@ -19,18 +15,6 @@ fn documented() -> (Vec<String>, Vec<String>) {
         .collect();
     let (suffixes, names) = ticked.into_iter().partition(|t| t.starts_with('_'));
     (suffixes, names)
-}
-
-fn run(args: &[&str], out: &Path) {
-    Command::cargo_bin("hevsize")
-        .unwrap()
-        .current_dir(crate::repo_root())
-        .args(args)
-        .arg("--quiet")
-        .arg("--out")
-        .arg(out)
-        .assert()
-        .success();
 }
 
 #[test]
@@ -78,7 +62,7 @@ fn every_csv_column_has_a_unit_or_is_documented() {
     let mut files = 0;
     for (name, args) in runs {
         let out = dir.path().join(name);
-        run(args, &out);
+        crate::run_in_repo(args, &out);
         for entry in std::fs::read_dir(&out).unwrap() {
             let path = entry.unwrap().path();
             if path.extension().and_then(|e| e.to_str()) != Some("csv") {

@@ -25,7 +25,8 @@ fn start_soc(stem: &str) -> f64 {
     }
 }
 
-fn dp(v: &Vehicle, demand: &Demand, soc: f64, end_soc_min: f64, soc_points: usize) -> Solution {
+/// The DP from `soc` on `soc_points` points, ending at or above `end_soc_min`.
+pub fn dp(v: &Vehicle, demand: &Demand, soc: f64, end_soc_min: f64, soc_points: usize) -> Solution {
     solve(
         v,
         demand,
@@ -39,7 +40,8 @@ fn dp(v: &Vehicle, demand: &Demand, soc: f64, end_soc_min: f64, soc_points: usiz
     .expect("the DP finds a policy")
 }
 
-fn replay(v: &Vehicle, demand: &Demand, cycle: &Cycle, soc: f64, s: &Solution) -> Run {
+/// The DP's policy run through the plant from `soc`.
+pub fn replay(v: &Vehicle, demand: &Demand, cycle: &Cycle, soc: f64, s: &Solution) -> Run {
     simulate(
         v,
         demand,

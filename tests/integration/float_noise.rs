@@ -8,19 +8,6 @@ use std::path::{Path, PathBuf};
 
 use assert_cmd::Command;
 
-/// Runs `hevsize <args> --out <out> --quiet`; it must succeed.
-fn run(args: &[&str], out: &Path) {
-    Command::cargo_bin("hevsize")
-        .unwrap()
-        .current_dir(crate::repo_root())
-        .args(args)
-        .arg("--out")
-        .arg(out)
-        .arg("--quiet")
-        .assert()
-        .success();
-}
-
 /// The numbers with a decimal point in a line: runs of digits and one `.`, with an optional
 /// leading `-`, that are not part of a word (a fingerprint, a file name, a version).
 fn decimals(line: &str) -> Vec<&str> {
@@ -173,7 +160,7 @@ fn no_report_file_holds_float_noise() {
         ("sweep", &["sweep", "--plan", "plans/table4.toml"]),
     ];
     for (name, args) in runs {
-        run(args, &out(name));
+        crate::run_in_repo(args, &out(name));
     }
     // the power plan, in two shards and merged
     for shard in ["0/2", "1/2"] {
@@ -184,7 +171,7 @@ fn no_report_file_holds_float_noise() {
             "--shard",
             shard,
         ];
-        run(&args, &out("parts"));
+        crate::run_in_repo(&args, &out("parts"));
     }
     let parts = out("parts");
     Command::cargo_bin("hevsize")

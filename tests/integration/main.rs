@@ -71,6 +71,20 @@ pub fn repo_root() -> std::path::PathBuf {
     )
 }
 
+/// Runs `hevsize <args> --quiet --out <out>` in the repository (so relative `vehicles/` and
+/// `plans/` paths hold); it must succeed.
+pub fn run_in_repo(args: &[&str], out: &std::path::Path) {
+    assert_cmd::Command::cargo_bin("hevsize")
+        .unwrap()
+        .current_dir(repo_root())
+        .args(args)
+        .arg("--quiet")
+        .arg("--out")
+        .arg(out)
+        .assert()
+        .success();
+}
+
 /// A shipped vehicle file by stem.
 pub fn shipped_vehicle(stem: &str) -> std::path::PathBuf {
     repo_root().join(format!("vehicles/{stem}.toml"))
