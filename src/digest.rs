@@ -1,0 +1,117 @@
+//! A digest of a file's bytes, to tell whether a file is still the one hevsize wrote.
+//!
+//! XXH64 with seed 0 (Yann Collet's xxHash, 64-bit variant, after its published specification
+//! `doc/xxhash_spec.md`), written as 16 lower-case hex digits. It finds an edit, a truncation or
+//! corruption at several GB/s, so that listing and checking the files of a report costs
+//! well under a millisecond; it is no defence against someone who means to forge a file with the
+//! same digest, which nothing here needs: whoever can forge a file can forge the list of digests
+//! beside it too.
+
+const PRIME_1: u64 = 0x9E37_79B1_85EB_CA87;
+const PRIME_2: u64 = 0xC2B2_AE3D_27D4_EB4F;
+const PRIME_3: u64 = 0x1656_67B1_9E37_79F9;
+const PRIME_4: u64 = 0x85EB_CA77_C2B2_AE63;
+const PRIME_5: u64 = 0x27D4_EB2F_1656_67C5;
+
+/// The XXH64 digest (seed 0) of `bytes`, as 16 lower-case hex digits.
+pub fn digest_hex(bytes: &[u8]) -> String {
+    format!("{:016x}", xxh64(bytes))
+}
+
+/// XXH64 with seed 0.
+fn xxh64(bytes: &[u8]) -> u64 {
+    let stripes = bytes.chunks_exact(32);
+    let mut rest = stripes.remainder();
+    let mut acc = if bytes.len() >= 32 {
+        let mut lanes = [
+            PRIME_1.wrapping_add(PRIME_2),
+            PRIME_2,
+            0,
+            0u64.wrapping_sub(PRIME_1),
+        ];
+        for stripe in stripes {
+            for (lane, word) in lanes.iter_mut().zip(stripe.chunks_exact(8)) {
+                *lane = round(*lane, le_u64(word));
+            }
+        }
+        let [v1, v2, v3, v4] = lanes;
+        let mut acc = v1
+            .rotate_left(1)
+            .wrapping_add(v2.rotate_left(7))
+            .wrapping_add(v3.rotate_left(12))
+            .wrapping_add(v4.rotate_left(18));
+        for lane in lanes {
+            acc = (acc ^ round(0, lane))
+                .wrapping_mul(PRIME_1)
+                .wrapping_add(PRIME_4);
+        }
+        acc
+    } else {
+        PRIME_5
+    };
+    acc = acc.wrapping_add(bytes.len() as u64);
+    while rest.len() >= 8 {
+        acc = (acc ^ round(0, le_u64(&rest[..8])))
+            .rotate_left(27)
+            .wrapping_mul(PRIME_1)
+            .wrapping_add(PRIME_4);
+        rest = &rest[8..];
+    }
+    if rest.len() >= 4 {
+        let word = u32::from_le_bytes([rest[0], rest[1], rest[2], rest[3]]);
+        acc = (acc ^ u64::from(word).wrapping_mul(PRIME_1))
+            .rotate_left(23)
+            .wrapping_mul(PRIME_2)
+            .wrapping_add(PRIME_3);
+        rest = &rest[4..];
+    }
+    for &byte in rest {
+        acc = (acc ^ u64::from(byte).wrapping_mul(PRIME_5))
+            .rotate_left(11)
+            .wrapping_mul(PRIME_1);
+    }
+    avalanche(acc)
+}
+
+/// One lane's step over an 8-byte word.
+fn round(lane: u64, word: u64) -> u64 {
+    lane.wrapping_add(word.wrapping_mul(PRIME_2))
+        .rotate_left(31)
+        .wrapping_mul(PRIME_1)
+}
+
+/// The final mix, so that every input bit reaches every output bit.
+fn avalanche(mut acc: u64) -> u64 {
+    acc ^= acc >> 33;
+    acc = acc.wrapping_mul(PRIME_2);
+    acc ^= acc >> 29;
+    acc = acc.wrapping_mul(PRIME_3);
+    acc ^ (acc >> 32)
+}
+
+fn le_u64(word: &[u8]) -> u64 {
+    let mut b = [0u8; 8];
+    b.copy_from_slice(word);
+    u64::from_le_bytes(b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::digest_hex;
+
+    /// Digests computed independently with the reference implementation (the `xxhash` Python
+    /// package's XXH64, seed 0): every path of the algorithm (under 32 bytes, whole stripes, the
+    /// 8-, 4- and 1-byte tails).
+    #[test]
+    fn reference_digests() {
+        assert_eq!(digest_hex(b""), "ef46db3751d8e999");
+        assert_eq!(digest_hex(b"a"), "d24ec4f1a98c6e5b");
+        assert_eq!(digest_hex(b"abc"), "44bc2cf5ad770999");
+        assert_eq!(
+            digest_hex(b"Nobody inspects the spammish repetition"),
+            "fbcea83c8a378bf1"
+        );
+        let bytes: Vec<u8> = (0..=255u8).cycle().take(768).collect();
+        assert_eq!(digest_hex(&bytes), "8e03c838c596036f");
+    }
+}
