@@ -66,10 +66,29 @@ pub fn run(args: &InitArgs) -> Result<(), Failure> {
             return Err(exists(&path));
         }
     }
-    for (name, bytes) in DATA {
-        write_new(&dir.join(name), bytes)?;
+    let data_dir = dir.join("data");
+    let data_dir_existed = data_dir.exists();
+    let mut created = Vec::new();
+    let written = DATA
+        .iter()
+        .map(|(name, bytes)| (dir.join(name), *bytes))
+        .chain([(args.out.clone(), text.as_bytes())])
+        .try_for_each(|(path, bytes)| {
+            if write_new(&path, bytes)? {
+                created.push(path);
+            }
+            Ok::<_, Failure>(())
+        });
+    if let Err(e) = written {
+        // A failed init (a full disk) takes back what it wrote, and only that.
+        for path in created {
+            let _ = fs::remove_file(path);
+        }
+        if !data_dir_existed {
+            let _ = fs::remove_dir(&data_dir);
+        }
+        return Err(e);
     }
-    write_new(&args.out, text.as_bytes())?;
     outln!(
         "wrote {} (from {source}) and its data/ beside it; next: hevsize validate --vehicle {}",
         args.out.display(),
@@ -87,10 +106,10 @@ fn exists(path: &Path) -> Failure {
 
 /// Writes `bytes` to `path` unless an identical file is there, never replacing another: the
 /// bytes go to a temporary file first, then a hard link puts them in place in one step, which
-/// fails rather than overwrite.
-fn write_new(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
+/// fails rather than overwrite. Whether it wrote the file.
+fn write_new(path: &Path, bytes: &[u8]) -> Result<bool, Failure> {
     if fs::read(path).ok().as_deref() == Some(bytes) {
-        return Ok(());
+        return Ok(false);
     }
     let fail = |e: std::io::Error| Failure::Usage(format!("cannot write {}: {e}", path.display()));
     if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
@@ -100,11 +119,11 @@ fn write_new(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
         .file_name()
         .map_or_else(|| "spec".into(), |n| n.to_string_lossy().into_owned());
     let temp = path.with_file_name(format!(".{name}.init-{}", std::process::id()));
-    fs::write(&temp, bytes).map_err(fail)?;
-    let linked = fs::hard_link(&temp, path);
+    // The temporary goes whatever happens: a full disk leaves nothing behind.
+    let linked = fs::write(&temp, bytes).and_then(|()| fs::hard_link(&temp, path));
     let _ = fs::remove_file(&temp);
     match linked {
-        Ok(()) => Ok(()),
+        Ok(()) => Ok(true),
         Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Err(exists(path)),
         Err(e) => Err(fail(e)),
     }
