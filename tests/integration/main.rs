@@ -21,6 +21,7 @@ mod misses;
 mod no_silent_nonsense;
 #[cfg(target_os = "linux")]
 mod out_dir;
+mod out_dir_users_files;
 mod pack_verification;
 mod power;
 mod properties;

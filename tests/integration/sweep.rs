@@ -384,13 +384,25 @@ fn a_rerun_shard_replaces_its_part() {
     let dir = tempfile::tempdir().unwrap();
     let parent = dir.path().join("parts");
     sweep(plan, &parent, &["--shard", "2/3"], "1");
-    let first = fs::read(parent.join("part-2-of-3/points.csv")).unwrap();
-    fs::write(parent.join("part-2-of-3/points.csv"), "spoilt").unwrap();
+    let points = parent.join("part-2-of-3/points.csv");
+    let first = fs::read(&points).unwrap();
     sweep(plan, &parent, &["--shard", "2/3"], "2");
-    assert_eq!(
-        fs::read(parent.join("part-2-of-3/points.csv")).unwrap(),
-        first
-    );
+    assert_eq!(fs::read(&points).unwrap(), first);
+    // a part file edited since is the user's now: refused and kept, until they remove it
+    fs::write(&points, "spoilt").unwrap();
+    hevsize()
+        .args(["sweep", "--plan"])
+        .arg(plan)
+        .arg("--out")
+        .arg(&parent)
+        .args(["--shard", "2/3"])
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("points.csv"));
+    assert_eq!(fs::read(&points).unwrap(), b"spoilt");
+    fs::remove_file(&points).unwrap();
+    sweep(plan, &parent, &["--shard", "2/3"], "2");
+    assert_eq!(fs::read(&points).unwrap(), first);
     let names: Vec<_> = fs::read_dir(&parent)
         .unwrap()
         .map(|e| e.unwrap().file_name())

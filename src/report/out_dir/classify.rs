@@ -55,7 +55,9 @@ pub(super) fn parent_and_name(real: &Path) -> (PathBuf, String) {
     (parent, name)
 }
 
-/// What is at the out dir's place, or why a report may not go there.
+/// What is at the out dir's place, or why a report may not go there: an empty directory or a
+/// report is used only if it may be written (its mode and the user's rights), and a report only
+/// if it holds nothing but the files its marker lists, as they were written.
 pub(super) fn classify(dir: &Path) -> Result<Existing, String> {
     let meta = match fs::symlink_metadata(dir) {
         Ok(m) => m,
@@ -67,36 +69,164 @@ pub(super) fn classify(dir: &Path) -> Result<Existing, String> {
     }
     // One listing sees one directory whole, and a report holds the marker from its staging on,
     // so a listing without the marker is not a report, whatever concurrent runs do meanwhile.
-    let entries = match fs::read_dir(dir) {
+    let entries = match list(dir) {
         Ok(entries) => entries,
         // moved away by a concurrent run since
         Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Existing::Absent),
         Err(e) => return Err(format!("cannot list it: {e}")),
     };
-    let (mut empty, mut listed_marker) = (true, false);
-    for entry in entries {
-        let entry = entry.map_err(|e| format!("cannot list it: {e}"))?;
-        empty = false;
-        if entry.file_name() == MARKER {
-            listed_marker = true;
-            break;
-        }
-    }
-    if empty {
+    if entries.is_empty() {
+        writable(dir, &meta)?;
         return Ok(Existing::Empty);
     }
-    if listed_marker && has_marker(dir) {
-        return Ok(Existing::Report);
+    if !entries.iter().any(|e| e == MARKER) {
+        return Err(format!(
+            "it holds files but no {MARKER} marker, so it is not a report hevsize wrote, and \
+             hevsize replaces only its own reports; give a new directory, an empty one or an \
+             earlier hevsize report"
+        ));
     }
-    if listed_marker && fs::symlink_metadata(dir.join(MARKER)).is_err() {
+    let marker = match read_marker(dir) {
+        Ok(marker) => marker,
         // The report was moved away by a concurrent run between the listing and the look at its
         // marker: what is at the place now is looked at again by whoever acts on it, since
         // every move onto an absent out dir refuses to replace anything.
-        return Ok(Existing::Absent);
+        Err(MarkerFault::Missing) if fs::symlink_metadata(dir.join(MARKER)).is_err() => {
+            return Ok(Existing::Absent);
+        }
+        Err(MarkerFault::Missing) => {
+            return Err(format!(
+                "its {MARKER} is not a file, so it is not a report hevsize wrote; give a new \
+                 directory, an empty one or an earlier hevsize report"
+            ));
+        }
+        Err(MarkerFault::Unreadable(why)) => {
+            return Err(format!(
+                "its {MARKER} marker cannot say which files hevsize wrote there: {why}; so \
+                 hevsize replaces nothing in it. Move what you keep out of it and remove it \
+                 yourself, or give another --out"
+            ));
+        }
+    };
+    if !marker.complete {
+        return Err(format!(
+            "its {MARKER} marker is that of a report still being written, or of one whose run \
+             was interrupted, not of a finished report; give a new directory, an empty one or \
+             a finished hevsize report"
+        ));
+    }
+    foreign_or_changed(dir, &meta, &entries, &marker)?;
+    writable(dir, &meta)?;
+    Ok(Existing::Report)
+}
+
+/// The names in `dir`.
+fn list(dir: &Path) -> io::Result<Vec<String>> {
+    fs::read_dir(dir)?
+        .map(|e| e.map(|e| e.file_name().to_string_lossy().into_owned()))
+        .collect()
+}
+
+/// Refuses a report that holds an entry its marker does not list, or a listed file that is not
+/// as it was written: replacing the report would delete them.
+fn foreign_or_changed(
+    dir: &Path,
+    meta: &fs::Metadata,
+    entries: &[String],
+    marker: &Marker,
+) -> Result<(), String> {
+    let dev = device(meta);
+    let mut foreign = Vec::new();
+    let mut changed = Vec::new();
+    for name in entries.iter().filter(|e| *e != MARKER) {
+        let shown = shown_entry(dir, name);
+        match marker.files.iter().find(|f| f.path == *name) {
+            None => foreign.push(shown),
+            Some(file) if !unchanged(&dir.join(name), file, dev) => changed.push(shown),
+            Some(_) => {}
+        }
+    }
+    if foreign.is_empty() && changed.is_empty() {
+        return Ok(());
+    }
+    let mut what = Vec::new();
+    if !foreign.is_empty() {
+        what.push(format!(
+            "{} that hevsize did not write ({})",
+            count(foreign.len(), "entry", "entries"),
+            names_list(&foreign)
+        ));
+    }
+    if !changed.is_empty() {
+        what.push(format!(
+            "{} changed since hevsize wrote {} ({})",
+            count(changed.len(), "file", "files"),
+            if changed.len() == 1 { "it" } else { "them" },
+            names_list(&changed)
+        ));
     }
     Err(format!(
-        "it holds files but no {MARKER} marker, so it is not a report hevsize wrote, and hevsize \
-         replaces only its own reports; give a new directory, an empty one or an earlier hevsize \
-         report"
+        "it is a hevsize report, but it holds {}, which replacing it would delete, so hevsize \
+         leaves it as it is. Move what you keep out of it (or delete it) and run again, or \
+         give another --out",
+        what.join(" and ")
     ))
+}
+
+/// An entry's name as a message shows it: escaped, a directory with a trailing `/`.
+fn shown_entry(dir: &Path, name: &str) -> String {
+    let is_dir = fs::symlink_metadata(dir.join(name)).is_ok_and(|m| m.is_dir());
+    format!("{}{}", name.escape_debug(), if is_dir { "/" } else { "" })
+}
+
+fn count(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
+/// At most ten names, then how many more.
+fn names_list(names: &[String]) -> String {
+    const SHOWN: usize = 10;
+    let mut list = names
+        .iter()
+        .take(SHOWN)
+        .cloned()
+        .collect::<Vec<_>>()
+        .join(", ");
+    if names.len() > SHOWN {
+        list.push_str(&format!(" and {} more", names.len() - SHOWN));
+    }
+    list
+}
+
+/// Refuses a directory that its mode makes read-only (whoever runs hevsize, root too) or that
+/// the user may not write to: hevsize honours a `chmod a-w`.
+fn writable(dir: &Path, meta: &fs::Metadata) -> Result<(), String> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::ffi::OsStrExt as _;
+        use std::os::unix::fs::PermissionsExt as _;
+        let mode = meta.permissions().mode() & 0o7777;
+        if mode & 0o200 == 0 {
+            return Err(format!(
+                "it is read-only (mode {mode:o}), and hevsize does not replace what is made \
+                 read-only; make it writable (chmod u+w) or give another --out"
+            ));
+        }
+        let path = std::ffi::CString::new(dir.as_os_str().as_bytes())
+            .map_err(|_| "its path holds a NUL byte".to_string())?;
+        // SAFETY: a NUL-terminated path that outlives the call.
+        if unsafe { libc::access(path.as_ptr(), libc::W_OK) } != 0 {
+            return Err(format!(
+                "you may not write to it ({}); give another --out",
+                io::Error::last_os_error()
+            ));
+        }
+    }
+    #[cfg(not(unix))]
+    let _ = dir;
+    #[cfg(not(unix))]
+    if meta.permissions().readonly() {
+        return Err("it is read-only; make it writable or give another --out".into());
+    }
+    Ok(())
 }

@@ -1,25 +1,174 @@
-//! The marker file every report holds: how a report is known.
+//! The marker file every report holds: how a report is known, and the list of the files it holds.
+//!
+//! The marker is TOML: the header ([`MARKER_HEADER`]), `marker_format`, what wrote the report,
+//! then one `[[file]]` table per file (`path`, `size_bytes`, `digest_xxh64`), each appended
+//! before the file itself is written, and `[complete]` once every file is written. A staging
+//! directory's marker thus always names every file its run may have put there, and a report's
+//! marker names every file hevsize wrote into it, with what they hold.
 
 use super::*;
+use crate::digest::digest_hex;
 
-/// Whether `dir` holds the marker: a regular file that starts with [`MARKER_MAGIC`].
-pub(super) fn has_marker(dir: &Path) -> bool {
-    let path = dir.join(MARKER);
-    if !fs::symlink_metadata(&path).is_ok_and(|m| m.is_file()) {
-        return false;
-    }
-    let mut head = [0u8; MARKER_MAGIC.len()];
-    File::open(&path)
-        .and_then(|mut f| f.read_exact(&mut head))
-        .is_ok()
-        && head == MARKER_MAGIC
+/// The version of the marker's layout: 2 lists the files; 1 (before) did not.
+const MARKER_FORMAT: i64 = 2;
+/// A marker is a few lines a file: anything larger is not one hevsize wrote.
+const MARKER_MAX_BYTES: u64 = 1 << 20;
+
+/// One file a report holds, as its marker lists it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(super) struct Listed {
+    pub path: String,
+    pub size_bytes: u64,
+    pub digest: String,
+}
+
+/// What a marker says.
+#[derive(Debug)]
+pub(super) struct Marker {
+    pub files: Vec<Listed>,
+    /// Every file of the report is written (`[complete]`): the listed digests are the files'.
+    pub complete: bool,
+}
+
+/// The marker being written, locked while its run lives.
+#[derive(Debug)]
+pub(super) struct MarkerWriter {
+    file: File,
+    listed: usize,
 }
 
 /// Writes the marker into a new staging directory and returns it locked.
-pub(super) fn write_marker(staging: &Path, provenance: &str) -> io::Result<File> {
+pub(super) fn write_marker(staging: &Path, provenance: &str) -> io::Result<MarkerWriter> {
     let mut file = File::create_new(staging.join(MARKER))?;
     file.lock()?;
-    file.write_all(MARKER_HEADER.as_bytes())?;
-    file.write_all(provenance.as_bytes())?;
-    Ok(file)
+    write!(
+        file,
+        "{MARKER_HEADER}marker_format = {MARKER_FORMAT}\n{provenance}"
+    )?;
+    Ok(MarkerWriter { file, listed: 0 })
+}
+
+impl MarkerWriter {
+    /// Lists a file before it is written, so that the marker names it even if the run is killed
+    /// while writing it.
+    pub fn list(&mut self, name: &str, contents: &[u8]) -> io::Result<()> {
+        let path = toml::Value::String(name.to_string());
+        write!(
+            self.file,
+            "\n[[file]]\npath = {path}\nsize_bytes = {}\ndigest_xxh64 = \"{}\"\n",
+            contents.len(),
+            digest_hex(contents)
+        )?;
+        self.listed += 1;
+        Ok(())
+    }
+
+    /// Marks the report complete: every listed file is written as listed.
+    pub fn complete(&mut self) -> io::Result<()> {
+        write!(self.file, "\n[complete]\nfiles = {}\n", self.listed)
+    }
+}
+
+/// Why a directory's marker does not make it a report that may be replaced.
+#[derive(Debug, PartialEq, Eq)]
+pub(super) enum MarkerFault {
+    /// No marker file (or not a regular file).
+    Missing,
+    /// A marker file that hevsize did not write in this form (its reason).
+    Unreadable(String),
+}
+
+/// Reads the marker of `dir`: a regular file that starts with [`MARKER_MAGIC`] and lists its
+/// files. A marker without a list (an older hevsize's, or a forged header) is refused: only a
+/// list can tell hevsize's files from a user's.
+pub(super) fn read_marker(dir: &Path) -> Result<Marker, MarkerFault> {
+    let path = dir.join(MARKER);
+    let meta = fs::symlink_metadata(&path).map_err(|_| MarkerFault::Missing)?;
+    if !meta.is_file() {
+        return Err(MarkerFault::Missing);
+    }
+    let unreadable = |why: &str| MarkerFault::Unreadable(why.to_string());
+    let mut bytes = Vec::new();
+    File::open(&path)
+        .and_then(|f| f.take(MARKER_MAX_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(|e| MarkerFault::Unreadable(format!("cannot read it: {e}")))?;
+    if bytes.len() as u64 > MARKER_MAX_BYTES {
+        return Err(unreadable("it is larger than any marker hevsize writes"));
+    }
+    if !bytes.starts_with(MARKER_MAGIC) {
+        return Err(unreadable("it does not start as hevsize's markers do"));
+    }
+    let text = std::str::from_utf8(&bytes).map_err(|_| unreadable("it is not UTF-8"))?;
+    let table: toml::Table = text
+        .parse()
+        .map_err(|_| unreadable("it is not the TOML hevsize writes"))?;
+    if table.get("marker_format").and_then(toml::Value::as_integer) != Some(MARKER_FORMAT) {
+        return Err(unreadable(
+            "it lists no files (a report of an earlier hevsize, before reports listed their \
+             files, or a marker hevsize did not write)",
+        ));
+    }
+    let files = match table.get("file") {
+        None => Vec::new(),
+        Some(toml::Value::Array(entries)) => entries
+            .iter()
+            .map(listed)
+            .collect::<Option<Vec<_>>>()
+            .ok_or_else(|| unreadable("its list of files is not the one hevsize writes"))?,
+        Some(_) => {
+            return Err(unreadable(
+                "its list of files is not the one hevsize writes",
+            ));
+        }
+    };
+    Ok(Marker {
+        files,
+        complete: table.contains_key("complete"),
+    })
+}
+
+/// One `[[file]]` entry, if it is a plain file name with a size and a digest.
+fn listed(entry: &toml::Value) -> Option<Listed> {
+    let path = entry.get("path")?.as_str()?;
+    let plain = !path.is_empty() && path != "." && path != ".." && !path.contains(['/', '\0']);
+    let size_bytes = u64::try_from(entry.get("size_bytes")?.as_integer()?).ok()?;
+    let digest = entry.get("digest_xxh64")?.as_str()?;
+    (plain && path != MARKER).then(|| Listed {
+        path: path.to_string(),
+        size_bytes,
+        digest: digest.to_string(),
+    })
+}
+
+/// Whether the file at `path` is still the listed one: a regular file (not a link) of the
+/// listed size and digest, on the device `dev` of its directory.
+pub(super) fn unchanged(path: &Path, file: &Listed, dev: u64) -> bool {
+    let Ok(meta) = fs::symlink_metadata(path) else {
+        return false;
+    };
+    meta.is_file()
+        && device(&meta) == dev
+        && meta.len() == file.size_bytes
+        && fs::read(path).is_ok_and(|bytes| digest_hex(&bytes) == file.digest)
+}
+
+/// The device a file is on (0 where the platform does not say).
+pub(super) fn device(meta: &fs::Metadata) -> u64 {
+    #[cfg(unix)]
+    {
+        std::os::unix::fs::MetadataExt::dev(meta)
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = meta;
+        0
+    }
+}
+
+/// Takes the lock of `dir`'s marker: `None` when another run holds it (that run is alive and
+/// working on `dir`) or the marker is gone.
+pub(super) fn lock_marker(dir: &Path) -> Option<File> {
+    let file = File::open(dir.join(MARKER)).ok()?;
+    file.try_lock().ok()?;
+    Some(file)
 }

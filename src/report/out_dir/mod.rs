@@ -1,28 +1,39 @@
 //! The out dir of a report: written aside, swapped into place whole, and never a directory that
-//! hevsize did not write.
+//! hevsize did not write, nor a file in it that hevsize did not write.
 //!
-//! What may be at the out dir `NAME`: nothing (it is created), an empty directory (it is used),
-//! or an earlier report, known by the marker file [`MARKER`] that every report holds (it is
-//! replaced). Anything else is refused: a file, a directory of other files, the working
-//! directory or one that holds it. A symbolic link is written through: the directory it points
-//! to is replaced as above, the link stays.
+//! What may be at the out dir `NAME`: nothing (it is created), an empty directory (it is used,
+//! and keeps its mode, owner and group), or an earlier report, known by the marker file
+//! [`MARKER`] that every report holds and that lists every file of the report with its size and
+//! digest (it is replaced). Anything else is refused: a file, a directory of other files, the
+//! working directory or one that holds it, a report that holds anything its marker does not list
+//! or a listed file changed since (a user's notes, a copy of the spec, a `data/` folder, a mount
+//! point), a marker without a list (an older hevsize's, or forged), and a directory made
+//! read-only. A symbolic link is written through: the directory it points to is replaced as
+//! above, the link stays.
 //!
 //! A run writes the marker and then its files into a staging directory `.NAME.partial-<pid>-<n>`
-//! beside `NAME` and holds a lock on that marker while it lives. [`OutDir::commit`] swaps the
-//! staging directory with `NAME` in one atomic step (`renameat2(RENAME_EXCHANGE)` on Linux), so
-//! `NAME` always holds a whole report, old or new; the earlier report then sits at the staging
-//! name and is removed. Where the platform or file system cannot exchange, the earlier report is
-//! renamed aside to `.NAME.backup-<pid>-<n>` and the new one renamed into place. Concurrent runs
-//! into one out dir all succeed: the last swap wins.
+//! beside `NAME` (a name of more than 200 bytes is shortened there to its start and a digest),
+//! listing each file in the marker before writing it, and holds a lock on that marker while it
+//! lives. [`OutDir::commit`] marks the list complete and swaps the staging directory with `NAME`
+//! in one atomic step (`renameat2(RENAME_EXCHANGE)` on Linux), so `NAME` always holds a whole
+//! report, old or new; the earlier report then sits at the staging name, its marker locked by
+//! this run, and is removed. Where the platform or file system cannot exchange, the earlier
+//! report is renamed aside to `.NAME.backup-<pid>-<n>` and the new one renamed into place.
+//! Concurrent runs into one out dir all succeed: the last swap wins.
 //!
-//! Leftovers of a killed run carry those names. The next run into `NAME` removes those that hold
-//! the marker and whose run is gone (no process of that pid, marker not locked), after restoring
-//! a backup when `NAME` is missing. A directory with such a name but no marker is left alone and
-//! reported.
+//! Removing a directory removes only the files its marker lists (a finished report's only while
+//! they are as written), then the marker, then the empty directory: never by recursion, so never
+//! across a mount point or through a symbolic link (`remove.rs`).
+//!
+//! Leftovers of a killed run carry those names. The next run into `NAME` removes those whose
+//! marker is not locked (their run is gone, in whatever pid namespace it ran), after restoring a
+//! backup when `NAME` is missing. A directory with such a name but no marker is left alone and
+//! reported, unless it is empty and a minute old (a run killed before it wrote its marker).
 
 mod classify;
 mod marker;
 mod recover;
+mod remove;
 mod swap;
 #[cfg(test)]
 mod tests;
@@ -30,6 +41,7 @@ mod tests;
 use classify::*;
 use marker::*;
 use recover::*;
+use remove::*;
 use swap::*;
 
 use std::fs::{self, File};
@@ -94,7 +106,7 @@ pub struct OutDir {
     target: PathBuf,
     staging: PathBuf,
     /// The staging marker, locked while this run lives.
-    lock: Option<File>,
+    marker: Option<MarkerWriter>,
     files: Vec<String>,
     notes: Vec<String>,
     committed: bool,
@@ -150,14 +162,14 @@ impl OutDir {
             shown: target.to_path_buf(),
             target: real,
             staging,
-            lock: None,
+            marker: None,
             files: Vec::new(),
             notes,
             committed: false,
         };
-        let lock = write_marker(&out.staging, provenance)
+        let marker = write_marker(&out.staging, provenance)
             .map_err(|e| out.error(format!("cannot write the marker {MARKER}: {e}")))?;
-        out.lock = Some(lock);
+        out.marker = Some(marker);
         Ok(out)
     }
 
@@ -168,12 +180,19 @@ impl OutDir {
         }
     }
 
-    /// Writes one file of the report, refusing one that holds a NaN or an infinity.
+    /// Writes one file of the report, refusing one that holds a NaN or an infinity. The file is
+    /// listed in the marker first.
     pub fn write(&mut self, name: &str, contents: &[u8]) -> Result<(), WriteError> {
         debug_assert_ne!(name, MARKER, "the marker is written by create");
+        debug_assert!(!name.contains('/'), "a report is one directory of files");
         if let Some(bad) = super::finite::first_non_finite(name, contents) {
             return Err(bad.into());
         }
+        let listed = match self.marker.as_mut() {
+            Some(marker) => marker.list(name, contents),
+            None => Err(io::Error::other("the marker is closed")),
+        };
+        listed.map_err(|e| self.error(format!("{MARKER}: {e}")))?;
         fs::write(self.staging.join(name), contents)
             .map_err(|e| self.error(format!("{name}: {e}")))?;
         self.files.push(name.to_string());
@@ -184,16 +203,34 @@ impl OutDir {
     /// new report is not in place and the earlier one, if any, is; once the new report is in
     /// place, what goes wrong after (removing the earlier one) is a note, not an error.
     pub fn commit(mut self) -> Result<Committed, ReportError> {
+        let completed = match self.marker.as_mut() {
+            Some(marker) => marker.complete(),
+            None => Err(io::Error::other("the marker is closed")),
+        };
+        completed.map_err(|e| self.error(format!("{MARKER}: {e}")))?;
         abort_if_asked("staged");
         let mut replaced = None;
         let mut placed = false;
+        // The earlier report's marker, locked from before the swap until it is removed, so that
+        // no concurrent run takes it for an interrupted run's leftover meanwhile.
+        let mut earlier_lock = None;
         for _ in 0..MAX_ATTEMPTS {
             let existing = classify(&self.target).map_err(|m| self.error(m))?;
             let moved = match existing {
                 Existing::Absent => rename_noreplace(&self.staging, &self.target).map(|()| None),
-                Existing::Empty | Existing::Report => keep_mode(&self.target, &self.staging)
+                Existing::Empty => keep_mode_and_owner(&self.target, &self.staging)
                     .and_then(|()| self.swap())
                     .map(Some),
+                Existing::Report => match lock_marker(&self.target) {
+                    // another run is swapping it, or it moved: look again
+                    None => continue,
+                    Some(lock) => {
+                        earlier_lock = Some(lock);
+                        keep_mode_and_owner(&self.target, &self.staging)
+                            .and_then(|()| self.swap())
+                            .map(Some)
+                    }
+                },
             };
             match moved {
                 Ok(old) => {
@@ -218,16 +255,17 @@ impl OutDir {
         }
         self.committed = true;
         abort_if_asked("swapped");
-        self.lock = None;
+        self.marker = None;
         if let Some(old) = replaced
-            && let Err(e) = remove_replaced(&old)
+            && let Err(e) = remove_listed(&old, Listing::Written)
         {
             self.notes.push(format!(
                 "the new report is in place, but the directory it replaced could not be removed \
-                 from {}: {e}",
+                 whole from {}: {e}",
                 old.display()
             ));
         }
+        drop(earlier_lock);
         Ok(Committed {
             files: self.files.iter().map(|f| self.shown.join(f)).collect(),
             notes: std::mem::take(&mut self.notes),
@@ -261,7 +299,7 @@ impl OutDir {
             Err(e) => match rename_noreplace(&backup, &self.target) {
                 Ok(()) => Err(e),
                 Err(_) if fs::symlink_metadata(&self.target).is_ok() => {
-                    let _ = remove_replaced(&backup);
+                    let _ = remove_listed(&backup, Listing::Written);
                     Err(e)
                 }
                 Err(_) => Err(io::Error::other(format!(
@@ -277,8 +315,8 @@ impl Drop for OutDir {
     fn drop(&mut self) {
         // An uncommitted report is discarded; it is this run's own staging directory.
         if !self.committed {
-            self.lock = None;
-            let _ = remove_ours(&self.staging);
+            self.marker = None;
+            let _ = remove_listed(&self.staging, Listing::Staged);
         }
     }
 }

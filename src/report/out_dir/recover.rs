@@ -1,12 +1,37 @@
 //! The staging and leftover names beside the out dir, and the recovery of interrupted runs.
+//!
+//! Whether the run that left a directory lives is told by the lock on its marker, never by a
+//! pid: a pid says nothing of a run in another pid namespace (a container, hevsize as PID 1),
+//! and may be another process's by now.
 
 use super::*;
+use crate::digest::digest_hex;
 
-/// A leftover's kind and pid, if `entry` is named like one beside `NAME`.
-pub(super) fn parse_leftover(name: &str, entry: &str) -> Option<(Leftover, u32)> {
+/// The longest out dir name that leftover names carry whole: with `.`, `.partial-`, a pid and a
+/// serial the name stays within the 255 bytes a file name may have.
+const STEM_MAX_BYTES: usize = 200;
+/// An empty directory named like a staging directory is a run's that was killed before it wrote
+/// its marker once it is this old; a live run writes its marker within microseconds.
+const EMPTY_LEFTOVER_AGE_S: u64 = 60;
+
+/// The out dir's name as leftover names carry it: whole, or for a long name its start and a
+/// digest of the whole.
+pub(super) fn stem(name: &str) -> String {
+    if name.len() <= STEM_MAX_BYTES {
+        return name.to_string();
+    }
+    let mut cut = STEM_MAX_BYTES - 17;
+    while !name.is_char_boundary(cut) {
+        cut -= 1;
+    }
+    format!("{}~{}", &name[..cut], digest_hex(name.as_bytes()))
+}
+
+/// A leftover's kind, if `entry` is named like one beside `NAME`.
+pub(super) fn parse_leftover(name: &str, entry: &str) -> Option<Leftover> {
     let rest = entry
         .strip_prefix('.')?
-        .strip_prefix(name)?
+        .strip_prefix(stem(name).as_str())?
         .strip_prefix('.')?;
     let (kind, rest) = [Leftover::Staging, Leftover::Backup]
         .into_iter()
@@ -19,15 +44,17 @@ pub(super) fn parse_leftover(name: &str, entry: &str) -> Option<(Leftover, u32)>
     let known = suffix.is_empty()
         || suffix == ".old"
         || serial.is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()));
-    (pid > 0 && known).then_some((kind, pid))
+    (pid > 0 && known).then_some(kind)
 }
 
-/// A name beside `NAME` for this process that nothing has yet.
+/// A name beside `NAME` for this process that nothing has yet (the pid and a serial make it
+/// unique among this machine's runs; creating it atomically makes it unique among all).
 pub(super) fn fresh_path(parent: &Path, name: &str, kind: Leftover) -> PathBuf {
     static SERIAL: AtomicU64 = AtomicU64::new(0);
+    let stem = stem(name);
     loop {
         let n = SERIAL.fetch_add(1, Ordering::Relaxed);
-        let path = parent.join(format!(".{name}.{}-{}-{n}", kind.tag(), std::process::id()));
+        let path = parent.join(format!(".{stem}.{}-{}-{n}", kind.tag(), std::process::id()));
         if fs::symlink_metadata(&path).is_err() {
             return path;
         }
@@ -45,36 +72,24 @@ pub(super) fn create_staging(parent: &Path, name: &str) -> io::Result<PathBuf> {
     }
 }
 
-/// Whether the run that left `dir` may still be working on it: a process of its pid exists, or
-/// the marker is locked (a run in another pid namespace).
-pub(super) fn run_alive(pid: u32, dir: &Path) -> bool {
-    let locked = File::open(dir.join(MARKER)).is_ok_and(|f| f.try_lock().is_err());
-    locked || pid_alive(pid)
+/// A leftover of a run that is gone, its marker's lock held by this run while it is dealt with.
+struct Dead {
+    kind: Leftover,
+    complete: bool,
+    modified: Option<std::time::SystemTime>,
+    path: PathBuf,
+    _lock: File,
 }
 
-#[cfg(unix)]
-pub(super) fn pid_alive(pid: u32) -> bool {
-    let Ok(pid) = libc::pid_t::try_from(pid) else {
-        return true;
-    };
-    // SAFETY: signal 0 only checks that the process exists; nothing is sent.
-    let found = unsafe { libc::kill(pid, 0) } == 0;
-    found || io::Error::last_os_error().raw_os_error() != Some(libc::ESRCH)
-}
-
-#[cfg(not(unix))]
-pub(super) fn pid_alive(_pid: u32) -> bool {
-    true
-}
-
-/// Restores or removes the leftovers of interrupted runs beside `NAME` (see the module doc).
+/// Restores or removes the leftovers of interrupted runs beside `NAME` (see the module doc of
+/// `out_dir`).
 pub(super) fn recover(parent: &Path, name: &str, target: &Path, notes: &mut Vec<String>) {
     let Ok(entries) = fs::read_dir(parent) else {
         return;
     };
     let mut dead = Vec::new();
     for entry in entries.flatten() {
-        let Some((kind, pid)) = entry
+        let Some(kind) = entry
             .file_name()
             .to_str()
             .and_then(|s| parse_leftover(name, s))
@@ -85,56 +100,99 @@ pub(super) fn recover(parent: &Path, name: &str, target: &Path, notes: &mut Vec<
         if !fs::symlink_metadata(&path).is_ok_and(|m| m.is_dir()) {
             continue;
         }
-        if !has_marker(&path) {
-            // A live run's staging directory has no marker for a moment after its creation, and
-            // a finished run's is gone by now: neither is worth a note.
-            if !pid_alive(pid) && fs::symlink_metadata(&path).is_ok() {
+        if fs::symlink_metadata(path.join(MARKER)).is_err() {
+            unmarked(&path, notes);
+            continue;
+        }
+        // Locked: a live run's. Gone meanwhile: a concurrent run dealt with it.
+        let Some(lock) = lock_marker(&path) else {
+            continue;
+        };
+        let complete = match read_marker(&path) {
+            Ok(marker) => marker.complete,
+            Err(MarkerFault::Unreadable(_)) if kind == Leftover::Staging => false,
+            Err(_) => {
                 notes.push(format!(
-                    "left {} alone: it is named like a leftover of an interrupted hevsize run \
-                     but holds no {MARKER} marker",
+                    "left {} alone: it is named like a leftover of an interrupted hevsize run, \
+                     but its {MARKER} is not one hevsize wrote",
                     path.display()
                 ));
+                continue;
             }
-            continue;
-        }
-        if !run_alive(pid, &path) {
-            let modified = fs::metadata(&path).and_then(|m| m.modified()).ok();
-            dead.push((kind, modified, path));
-        }
+        };
+        let modified = fs::metadata(&path).and_then(|m| m.modified()).ok();
+        dead.push(Dead {
+            kind,
+            complete,
+            modified,
+            path,
+            _lock: lock,
+        });
     }
-    if classify(target) == Ok(Existing::Absent) {
-        let newest = dead
-            .iter()
-            .enumerate()
-            .filter(|(_, (kind, _, _))| *kind == Leftover::Backup)
-            .max_by_key(|(_, (_, modified, _))| *modified)
-            .map(|(i, _)| i);
-        if let Some(i) = newest
-            && rename_noreplace(&dead[i].2, target).is_ok()
-        {
-            let (_, _, backup) = dead.remove(i);
-            notes.push(format!(
-                "restored the earlier report {} from {}, where an interrupted run had moved it",
-                target.display(),
-                backup.display()
-            ));
-        }
-    }
-    for (_, _, path) in dead {
-        // Claimed by a rename first, so that two runs never remove the same directory.
-        let claimed = fresh_path(parent, name, Leftover::Staging);
-        if rename_noreplace(&path, &claimed).is_err() {
-            continue;
-        }
-        match remove_ours(&claimed) {
+    restore_backup(&mut dead, target, notes);
+    for leftover in dead {
+        let listing = if leftover.complete {
+            Listing::Written
+        } else {
+            Listing::Staged
+        };
+        match remove_listed(&leftover.path, listing) {
             Ok(()) => notes.push(format!(
                 "removed {}, left by an interrupted run",
-                path.display()
+                leftover.path.display()
             )),
             Err(e) => notes.push(format!(
-                "could not remove {}, left by an interrupted run: {e}",
-                claimed.display()
+                "could not remove all of {}, left by an interrupted run: {e}",
+                leftover.path.display()
             )),
         }
+    }
+}
+
+/// When `NAME` is missing, puts back the newest whole report that a swap by renames moved aside.
+fn restore_backup(dead: &mut Vec<Dead>, target: &Path, notes: &mut Vec<String>) {
+    if classify(target) != Ok(Existing::Absent) {
+        return;
+    }
+    let newest = dead
+        .iter()
+        .enumerate()
+        .filter(|(_, d)| d.kind == Leftover::Backup && d.complete)
+        .max_by_key(|(_, d)| d.modified)
+        .map(|(i, _)| i);
+    if let Some(i) = newest
+        && rename_noreplace(&dead[i].path, target).is_ok()
+    {
+        let backup = dead.remove(i);
+        notes.push(format!(
+            "restored the earlier report {} from {}, where an interrupted run had moved it",
+            target.display(),
+            backup.path.display()
+        ));
+    }
+}
+
+/// A directory named like a leftover without a marker: removed if it is empty and old (a run
+/// killed before it wrote its marker), else a user's, left alone with a note.
+fn unmarked(path: &Path, notes: &mut Vec<String>) {
+    let empty = fs::read_dir(path).is_ok_and(|mut e| e.next().is_none());
+    let age_s = fs::symlink_metadata(path)
+        .and_then(|m| m.modified())
+        .ok()
+        .and_then(|t| t.elapsed().ok())
+        .map_or(0, |d| d.as_secs());
+    if empty && age_s >= EMPTY_LEFTOVER_AGE_S {
+        if fs::remove_dir(path).is_ok() {
+            notes.push(format!(
+                "removed {}, an empty directory left by an interrupted run",
+                path.display()
+            ));
+        }
+    } else if !empty {
+        notes.push(format!(
+            "left {} alone: it is named like a leftover of an interrupted hevsize run but holds \
+             no {MARKER} marker",
+            path.display()
+        ));
     }
 }

@@ -2,30 +2,30 @@
 
 use super::*;
 
-/// Gives a replaced directory the earlier one's permissions.
-pub(super) fn keep_mode(from: &Path, to: &Path) -> io::Result<()> {
-    fs::set_permissions(to, fs::metadata(from)?.permissions())
-}
-
-/// Removes what a swap displaced: a report (by its marker), else only an empty directory.
-pub(super) fn remove_replaced(dir: &Path) -> io::Result<()> {
-    if has_marker(dir) {
-        remove_ours(dir)
-    } else {
-        fs::remove_dir(dir)
-    }
-}
-
-/// Removes a directory hevsize wrote, made writable first (a report keeps a read-only mode).
-pub(super) fn remove_ours(dir: &Path) -> io::Result<()> {
+/// Gives the new report the mode, owner and group of the directory it replaces, so that
+/// replacing a user's empty directory (as root, say) leaves it theirs. A report that cannot be
+/// given them is not put in place.
+pub(super) fn keep_mode_and_owner(from: &Path, to: &Path) -> io::Result<()> {
+    let meta = fs::metadata(from)?;
     #[cfg(unix)]
     {
-        use std::os::unix::fs::PermissionsExt as _;
-        let mut permissions = fs::symlink_metadata(dir)?.permissions();
-        permissions.set_mode(permissions.mode() | 0o700);
-        fs::set_permissions(dir, permissions)?;
+        use std::os::unix::fs::MetadataExt as _;
+        let ours = fs::metadata(to)?;
+        if (ours.uid(), ours.gid()) != (meta.uid(), meta.gid()) {
+            std::os::unix::fs::lchown(to, Some(meta.uid()), Some(meta.gid())).map_err(|e| {
+                io::Error::new(
+                    e.kind(),
+                    format!(
+                        "cannot give the new report the owner {}:{} of the directory it \
+                         replaces: {e}",
+                        meta.uid(),
+                        meta.gid()
+                    ),
+                )
+            })?;
+        }
     }
-    fs::remove_dir_all(dir)
+    fs::set_permissions(to, meta.permissions())
 }
 
 /// Whether a failed move is a concurrent run's doing (the out dir appeared, vanished or was
