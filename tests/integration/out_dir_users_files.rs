@@ -258,6 +258,33 @@ fn a_file_system_mounted_in_a_report_or_a_leftover_is_never_emptied() {
 }
 
 #[test]
+fn a_mount_point_as_the_out_dir_is_refused_with_a_way_out() {
+    let dir = tempfile::tempdir().unwrap();
+    let Some(volume) = Tmpfs::mount(&dir.path().join("volume"), 4096) else {
+        return;
+    };
+    // a container's volume mounted where the report goes: renaming it is impossible
+    let o = run(&mut simulate("ice-only", &volume.0));
+    assert_eq!(o.status.code(), Some(EXIT_INVALID), "{}", stderr(&o));
+    assert!(stderr(&o).contains("mount point"), "{}", stderr(&o));
+    let inside = volume.0.join("report");
+    assert!(
+        stderr(&o).contains(&inside.display().to_string()),
+        "{}",
+        stderr(&o)
+    );
+    assert!(names(&volume.0).is_empty());
+    assert_eq!(names(dir.path()), ["volume"]);
+    // the way out it names works
+    assert_success(
+        &run(&mut simulate("ice-only", &inside)),
+        "inside the volume",
+    );
+    assert_success(&run(&mut simulate("ecms", &inside)), "again");
+    assert_eq!(assert_whole_report(&inside, "inside the volume"), "ecms");
+}
+
+#[test]
 fn init_on_a_full_disk_leaves_nothing_behind() {
     let dir = tempfile::tempdir().unwrap();
     // 8 KiB: room for the data files, not for the spec

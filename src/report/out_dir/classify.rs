@@ -75,6 +75,7 @@ pub(super) fn classify(dir: &Path) -> Result<Existing, String> {
         Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Existing::Absent),
         Err(e) => return Err(format!("cannot list it: {e}")),
     };
+    not_a_mount_point(dir, &meta)?;
     if entries.is_empty() {
         writable(dir, &meta)?;
         return Ok(Existing::Empty);
@@ -118,6 +119,20 @@ pub(super) fn classify(dir: &Path) -> Result<Existing, String> {
     foreign_or_changed(dir, &meta, &entries, &marker)?;
     writable(dir, &meta)?;
     Ok(Existing::Report)
+}
+
+/// Refuses a mount point (a file system of its own, as a container's volume is): a report is
+/// swapped in by renaming, which a mount point refuses.
+fn not_a_mount_point(dir: &Path, meta: &fs::Metadata) -> Result<(), String> {
+    let parent = dir.parent().unwrap_or(Path::new("/"));
+    match fs::symlink_metadata(parent) {
+        Ok(up) if device(&up) != device(meta) => Err(format!(
+            "it is a mount point (a file system of its own), and a report is put in place by \
+             renaming, which a mount point cannot be; give a directory inside it, such as {}",
+            dir.join("report").display()
+        )),
+        _ => Ok(()),
+    }
 }
 
 /// The names in `dir`.

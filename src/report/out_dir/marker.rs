@@ -89,7 +89,7 @@ pub(super) fn read_marker(dir: &Path) -> Result<Marker, MarkerFault> {
     }
     let unreadable = |why: &str| MarkerFault::Unreadable(why.to_string());
     let mut bytes = Vec::new();
-    File::open(&path)
+    open_regular(&path)
         .and_then(|f| f.take(MARKER_MAX_BYTES + 1).read_to_end(&mut bytes))
         .map_err(|e| MarkerFault::Unreadable(format!("cannot read it: {e}")))?;
     if bytes.len() as u64 > MARKER_MAX_BYTES {
@@ -146,10 +146,31 @@ pub(super) fn unchanged(path: &Path, file: &Listed, dev: u64) -> bool {
     let Ok(meta) = fs::symlink_metadata(path) else {
         return false;
     };
+    let mut bytes = Vec::new();
     meta.is_file()
         && device(&meta) == dev
         && meta.len() == file.size_bytes
-        && fs::read(path).is_ok_and(|bytes| digest_hex(&bytes) == file.digest)
+        && open_regular(path)
+            .and_then(|f| f.take(file.size_bytes + 1).read_to_end(&mut bytes))
+            .is_ok()
+        && digest_hex(&bytes) == file.digest
+}
+
+/// Opens a regular file for reading, never a FIFO or device (which could block or never end)
+/// and never through a symbolic link, even if one is put in its place after a look at it.
+pub(super) fn open_regular(path: &Path) -> io::Result<File> {
+    let mut options = fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    std::os::unix::fs::OpenOptionsExt::custom_flags(
+        &mut options,
+        libc::O_NOFOLLOW | libc::O_NONBLOCK,
+    );
+    let file = options.open(path)?;
+    if !file.metadata()?.is_file() {
+        return Err(io::Error::other("not a regular file"));
+    }
+    Ok(file)
 }
 
 /// The device a file is on (0 where the platform does not say).
@@ -166,9 +187,10 @@ pub(super) fn device(meta: &fs::Metadata) -> u64 {
 }
 
 /// Takes the lock of `dir`'s marker: `None` when another run holds it (that run is alive and
-/// working on `dir`) or the marker is gone.
+/// working on `dir`), or the marker is gone or not a regular file (a FIFO is never opened, a
+/// symbolic link never followed).
 pub(super) fn lock_marker(dir: &Path) -> Option<File> {
-    let file = File::open(dir.join(MARKER)).ok()?;
+    let file = open_regular(&dir.join(MARKER)).ok()?;
     file.try_lock().ok()?;
     Some(file)
 }

@@ -240,6 +240,14 @@ impl OutDir {
                 }
                 // A concurrent run created, replaced or moved the out dir: look again.
                 Err(e) if is_race(&e) => continue,
+                #[cfg(unix)]
+                Err(e) if e.raw_os_error() == Some(libc::EBUSY) => {
+                    return Err(self.error(format!(
+                        "cannot move the report into place ({e}): it is a mount point, which \
+                         cannot be renamed; give a directory inside it; an earlier report there \
+                         is kept"
+                    )));
+                }
                 Err(e) => {
                     return Err(self.error(format!(
                         "cannot move the report into place ({e}); an earlier report there is kept"

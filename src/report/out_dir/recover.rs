@@ -100,9 +100,20 @@ pub(super) fn recover(parent: &Path, name: &str, target: &Path, notes: &mut Vec<
         if !fs::symlink_metadata(&path).is_ok_and(|m| m.is_dir()) {
             continue;
         }
-        if fs::symlink_metadata(path.join(MARKER)).is_err() {
-            unmarked(&path, notes);
-            continue;
+        match fs::symlink_metadata(path.join(MARKER)) {
+            Err(_) => {
+                unmarked(&path, notes);
+                continue;
+            }
+            Ok(m) if !m.is_file() => {
+                notes.push(format!(
+                    "left {} alone: it is named like a leftover of an interrupted hevsize run, \
+                     but its {MARKER} is not a file",
+                    path.display()
+                ));
+                continue;
+            }
+            Ok(_) => {}
         }
         // Locked: a live run's. Gone meanwhile: a concurrent run dealt with it.
         let Some(lock) = lock_marker(&path) else {
