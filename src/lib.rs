@@ -27,6 +27,7 @@
 
 pub mod cycle;
 pub mod demand;
+pub mod digest;
 pub mod ems;
 pub mod powertrain;
 pub mod report;

@@ -21,14 +21,9 @@ pub mod validate;
 
 pub use out_dir::{Committed, MARKER, OutDir, ReportError, WriteError};
 
-/// FNV-1a, 64 bit: a stable fingerprint of an input file for the summaries.
+/// FNV-1a, 64 bit ([`crate::digest`]): a stable fingerprint of an input file for the summaries.
 pub fn fingerprint(bytes: &[u8]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("fnv1a64:{h:016x}")
+    format!("fnv1a64:{}", crate::digest::digest_hex(bytes))
 }
 
 #[cfg(test)]
