@@ -29,6 +29,7 @@ pub mod cycle;
 pub mod demand;
 pub mod digest;
 pub mod ems;
+pub mod input;
 pub mod powertrain;
 pub mod report;
 pub mod sim;

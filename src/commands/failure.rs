@@ -98,7 +98,10 @@ impl Failure {
             Failure::Report(e) => ("report", Some(e.dir.display().to_string()), None, None),
             Failure::Miss(_) => ("trace_miss", None, None, None),
             Failure::Infeasible(_) => ("infeasible", None, None, None),
-            Failure::Shards(_) => ("shards", None, None, None),
+            Failure::Shards(e) => {
+                let (file, line, field) = e.location();
+                ("shards", file, line, field)
+            }
             Failure::Output(_) => ("output", None, None, None),
             Failure::NonFinite(e) => (
                 "non_finite",

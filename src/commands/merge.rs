@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use hevsize::sweep::merge::{MergeError, merge, read_part};
+use hevsize::sweep::merge::{MergeError, check_out_dir, merge, read_part};
 use hevsize::sweep::shard::MANIFEST;
 
 use super::Failure;
@@ -12,7 +12,7 @@ use crate::cli::MergeArgs;
 /// The shard reports a directory argument stands for: itself when it holds a manifest, else
 /// the `part-*` directories in it, in name order.
 fn part_dirs(dir: &Path) -> Result<Vec<PathBuf>, Failure> {
-    if dir.join(MANIFEST).is_file() {
+    if dir.join(MANIFEST).exists() {
         return Ok(vec![dir.to_path_buf()]);
     }
     let not = |message: String| MergeError::NotAShard {
@@ -24,7 +24,7 @@ fn part_dirs(dir: &Path) -> Result<Vec<PathBuf>, Failure> {
         .filter_map(Result::ok)
         .filter(|e| e.file_name().to_string_lossy().starts_with("part-"))
         .map(|e| e.path())
-        .filter(|p| p.join(MANIFEST).is_file())
+        .filter(|p| p.join(MANIFEST).exists())
         .collect();
     if parts.is_empty() {
         return Err(not(format!(
@@ -37,16 +37,19 @@ fn part_dirs(dir: &Path) -> Result<Vec<PathBuf>, Failure> {
 }
 
 pub fn run(args: &MergeArgs) -> Result<(), Failure> {
-    let mut parts = Vec::new();
+    let mut dirs = Vec::new();
     for dir in &args.dirs {
-        for part in part_dirs(dir)? {
-            parts.push(read_part(&part)?);
-        }
+        dirs.extend(part_dirs(dir)?);
     }
+    let parts = dirs
+        .iter()
+        .map(|d| read_part(d))
+        .collect::<Result<Vec<_>, _>>()?;
     let finished = merge(parts)?;
     let dir = args
         .out
         .clone()
         .unwrap_or_else(|| default_dir(&finished.summary.plan.name, "sweep"));
+    check_out_dir(&dir, &dirs)?;
     write_report(&dir, "merge", finished, args.json)
 }

@@ -6,7 +6,7 @@ use std::time::Instant;
 use hevsize::report::ReportError;
 use hevsize::report::sweep::{SUMMARY, text};
 use hevsize::sweep::collect::Finished;
-use hevsize::sweep::shard::{MANIFEST, Manifest, POINTS, Shard};
+use hevsize::sweep::shard::{FileDigest, MANIFEST, MAX_SHARD_POINTS, Manifest, POINTS, Shard};
 use hevsize::sweep::{plan, points};
 
 use super::{Failure, open_out_dir, report_json, to_toml};
@@ -74,6 +74,18 @@ pub fn run(args: &SweepArgs) -> Result<(), Failure> {
     let shard = shard(args)?;
     let plan = plan::load(&args.plan)?;
     let all = points::expand(&plan)?;
+    if let Some(s) = shard
+        && s.share(all.len()) > MAX_SHARD_POINTS
+    {
+        return Err(Failure::Usage(format!(
+            "shard {} of {} would hold {} of the plan's {} points, more than the {MAX_SHARD_POINTS} a shard may hold (merge reads its points.csv within a size limit): run it in at least {} shards",
+            s.index,
+            s.count,
+            s.share(all.len()),
+            all.len(),
+            all.len().div_ceil(MAX_SHARD_POINTS)
+        )));
+    }
     let info = hevsize::sweep::plan_info(&plan, &all);
     let mine: Vec<&points::Point> = all
         .iter()
@@ -108,6 +120,7 @@ pub fn run(args: &SweepArgs) -> Result<(), Failure> {
         shards: shard.count,
         plan: info,
         point_ids: mine.iter().map(|p| p.id.clone()).collect(),
+        files: vec![FileDigest::of(POINTS, &finished.points_csv)],
     };
     let mut out = open_out_dir(&dir, "sweep")?;
     out.write(MANIFEST, to_toml(&manifest).as_bytes())?;

@@ -1,10 +1,11 @@
 //! Merging the shards of a sweep: every shard of one plan exactly once, every point exactly
-//! once, then the same report as the unsharded run.
+//! once, then the same report as the unsharded run, into an out dir apart from the shards.
 
-use std::path::{Path, PathBuf};
+use std::path::{Component, Path, PathBuf};
 
 use super::collect::{Collector, Finished};
-use super::shard::{MANIFEST, Manifest, POINTS, PlanInfo};
+pub use super::part::{Part, read_part};
+use super::shard::PlanInfo;
 
 /// Why shards cannot be merged.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -60,66 +61,125 @@ pub enum MergeError {
     },
     #[error("{}: {message}", dir.display())]
     Points { dir: PathBuf, message: String },
+    /// A manifest that no shard writes: `field` is its key (empty when the TOML is malformed).
+    #[error(
+        "{}{}: {}{message}",
+        file.display(),
+        line.map(|l| format!(":{l}")).unwrap_or_default(),
+        if field.is_empty() { String::new() } else { format!("`{field}`: ") }
+    )]
+    Manifest {
+        file: PathBuf,
+        line: Option<usize>,
+        field: String,
+        message: String,
+    },
+    /// A data file of a shard that is not the one it wrote (edited, missing, added).
+    #[error("{}: {message}", file.display())]
+    Data { file: PathBuf, message: String },
+    /// A cell of a shard's `points.csv` that no shard writes (`column` is 1-based).
+    #[error("{}:{line}: column {column} (`{name}`): {message}", file.display())]
+    Cell {
+        file: PathBuf,
+        line: u64,
+        column: usize,
+        name: String,
+        message: String,
+    },
+    /// An out dir that would replace a shard being merged.
+    #[error(
+        "the out dir {} {how} the shard {}: writing the merged report there would replace or delete a shard being merged; choose an out dir outside the shards",
+        out.display(), part.display()
+    )]
+    OutDir {
+        out: PathBuf,
+        part: PathBuf,
+        how: &'static str,
+    },
 }
 
-/// A shard's report as read.
-#[derive(Debug, Clone)]
-pub struct Part {
-    pub dir: PathBuf,
-    pub manifest: Manifest,
-    /// The rows of its `points.csv`, in order.
-    pub rows: Vec<Vec<String>>,
+impl MergeError {
+    /// The file, line and field the error is about, where it names them (for `--json`).
+    pub fn location(&self) -> (Option<String>, Option<usize>, Option<String>) {
+        let shown = |p: &Path| Some(p.display().to_string());
+        match self {
+            MergeError::Manifest {
+                file, line, field, ..
+            } => (
+                shown(file),
+                *line,
+                (!field.is_empty()).then(|| field.clone()),
+            ),
+            MergeError::Data { file, .. } => (shown(file), None, None),
+            MergeError::Cell {
+                file, line, name, ..
+            } => (shown(file), usize::try_from(*line).ok(), Some(name.clone())),
+            MergeError::OutDir { out, .. } => (shown(out), None, None),
+            _ => (None, None, None),
+        }
+    }
 }
 
-/// Reads the shard report in `dir`.
-pub fn read_part(dir: &Path) -> Result<Part, MergeError> {
-    let not = |message: String| MergeError::NotAShard {
-        dir: dir.to_path_buf(),
-        message,
-    };
-    let text = std::fs::read_to_string(dir.join(MANIFEST))
-        .map_err(|e| not(format!("cannot read its {MANIFEST}: {e}")))?;
-    let manifest: Manifest =
-        toml::from_str(&text).map_err(|e| not(format!("{MANIFEST}: {}", e.message())))?;
-    let points = |message: String| MergeError::Points {
-        dir: dir.to_path_buf(),
-        message,
-    };
-    let mut reader = csv::Reader::from_path(dir.join(POINTS))
-        .map_err(|e| points(format!("cannot read its {POINTS}: {e}")))?;
-    let header: Vec<String> = reader
-        .headers()
-        .map_err(|e| points(format!("{POINTS}: {e}")))?
-        .iter()
-        .map(str::to_string)
-        .collect();
-    if header != manifest.plan.columns {
-        return Err(points(format!(
-            "the columns of {POINTS} are not those its manifest names"
-        )));
+/// `path` made absolute with its symbolic links resolved, also where its last components do
+/// not exist yet (they are joined as written, `..` taking one off) or are a dangling link
+/// (followed, up to 40 deep).
+fn resolved(path: &Path, depth: usize) -> PathBuf {
+    let parts: Vec<Component> = path.components().collect();
+    for k in (0..=parts.len()).rev() {
+        let head: PathBuf = parts[..k].iter().collect();
+        let base = if k == 0 {
+            std::env::current_dir()
+        } else {
+            head.canonicalize()
+        };
+        let mut p = match base {
+            Ok(p) => p,
+            Err(_) => match std::fs::read_link(&head) {
+                Ok(to) if depth < 40 => {
+                    let mut target = head.parent().unwrap_or(Path::new("")).join(to);
+                    target.extend(&parts[k..]);
+                    return resolved(&target, depth + 1);
+                }
+                _ => continue,
+            },
+        };
+        for c in &parts[k..] {
+            match c {
+                Component::ParentDir => {
+                    p.pop();
+                }
+                Component::CurDir => {}
+                c => p.push(c),
+            }
+        }
+        return p;
     }
-    let rows = reader
-        .records()
-        .map(|r| {
-            r.map(|r| r.iter().map(str::to_string).collect::<Vec<_>>())
-                .map_err(|e| points(format!("{POINTS}: {e}")))
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    let ids: Vec<&String> = rows.iter().map(|r| &r[0]).collect();
-    if ids.len() != manifest.point_ids.len()
-        || ids.iter().zip(&manifest.point_ids).any(|(a, b)| *a != b)
-    {
-        return Err(points(format!(
-            "its {POINTS} holds {} points, not the {} its manifest lists",
-            ids.len(),
-            manifest.point_ids.len()
-        )));
+    path.to_path_buf()
+}
+
+/// Refuses an out dir that is, lies inside or holds one of the shards' directories `parts`,
+/// compared as canonical paths (through symbolic links): writing there would replace a shard
+/// being merged, or (replacing the directory that holds it) delete it.
+pub fn check_out_dir(out: &Path, parts: &[PathBuf]) -> Result<(), MergeError> {
+    let target = resolved(out, 0);
+    for part in parts {
+        let input = resolved(part, 0);
+        let how = if target == input {
+            "is"
+        } else if target.starts_with(&input) {
+            "lies inside"
+        } else if input.starts_with(&target) {
+            "holds"
+        } else {
+            continue;
+        };
+        return Err(MergeError::OutDir {
+            out: out.to_path_buf(),
+            part: part.clone(),
+            how,
+        });
     }
-    Ok(Part {
-        dir: dir.to_path_buf(),
-        manifest,
-        rows,
-    })
+    Ok(())
 }
 
 /// Checks that the parts are every shard of one plan once, and collects their rows in id order.

@@ -8,6 +8,7 @@ pub mod collect;
 pub mod evaluate;
 pub mod merge;
 pub mod pareto;
+pub mod part;
 pub mod plan;
 pub mod points;
 pub mod setting;

@@ -1,8 +1,11 @@
 //! Shards of a sweep: shard `K` of `N` runs the points at positions `i` with `i mod N = K` in
 //! the point list sorted by id, so a shard holds the same points on every machine and rerun.
-//! Each shard's report `part-K-of-N/` holds its `points.csv` and a manifest.
+//! Each shard's report `part-K-of-N/` holds its `points.csv` and a manifest, which lists the
+//! size and digest of every data file the shard wrote.
 
 use serde::{Deserialize, Serialize};
+
+use super::plan::MAX_POINTS;
 
 /// The manifest of a shard's report.
 pub const MANIFEST: &str = "manifest.toml";
@@ -10,6 +13,11 @@ pub const MANIFEST: &str = "manifest.toml";
 pub const POINTS: &str = "points.csv";
 /// The most shards of a sweep.
 pub const MAX_SHARDS: usize = 100_000;
+/// The most points of one shard: its files must stay within the input limits that `merge`
+/// reads them with (a 10 000-point capacity shard writes a 1.9 MB `points.csv` and a 0.28 MB
+/// manifest, so 100 000 points take some 20 MB of the 256 MiB, and 3 MB of the 16 MiB);
+/// a larger sweep takes more shards.
+pub const MAX_SHARD_POINTS: usize = 100_000;
 
 /// Shard `index` of `count`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -82,6 +90,11 @@ impl Shard {
         })
     }
 
+    /// How many of a plan's `points` this shard holds.
+    pub fn share(self, points: usize) -> usize {
+        points / self.count + usize::from(points % self.count > self.index)
+    }
+
     /// Whether the point at `position` of the sorted point list is this shard's.
     pub fn holds(self, position: usize) -> bool {
         position % self.count == self.index
@@ -114,6 +127,26 @@ pub struct ObjectiveInfo {
     pub goal: String,
 }
 
+/// A file a shard wrote, as its manifest records it.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FileDigest {
+    /// Its name in the shard's directory.
+    pub path: String,
+    pub size_bytes: u64,
+    /// [`crate::digest::digest_hex`] of its bytes.
+    pub fnv1a64: String,
+}
+
+impl FileDigest {
+    pub fn of(path: &str, bytes: &[u8]) -> Self {
+        Self {
+            path: path.to_string(),
+            size_bytes: bytes.len() as u64,
+            fnv1a64: crate::digest::digest_hex(bytes),
+        }
+    }
+}
+
 /// A shard's manifest.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Manifest {
@@ -122,6 +155,70 @@ pub struct Manifest {
     pub plan: PlanInfo,
     /// The ids of the shard's points, in order.
     pub point_ids: Vec<String>,
+    /// Every data file the shard wrote (all but the manifest and the report's marker).
+    pub files: Vec<FileDigest>,
+}
+
+impl Manifest {
+    /// Checks every number of a manifest as read against what a shard can hold, before anything
+    /// is sized by it: the field and what is wrong, with the valid range.
+    pub fn check(&self) -> Result<(), (&'static str, String)> {
+        if !(1..=MAX_SHARDS).contains(&self.shards) {
+            return Err((
+                "shards",
+                format!("{} shards: a sweep has 1 to {MAX_SHARDS}", self.shards),
+            ));
+        }
+        if self.shard >= self.shards {
+            return Err((
+                "shard",
+                format!(
+                    "shard {} of {}: shards are numbered 0 to {}",
+                    self.shard,
+                    self.shards,
+                    self.shards - 1
+                ),
+            ));
+        }
+        let points = self.plan.points;
+        if !(1..=MAX_POINTS).contains(&points) {
+            return Err((
+                "plan.points",
+                format!("{points} points: a plan has 1 to {MAX_POINTS}"),
+            ));
+        }
+        let share = Shard::new(self.shard, self.shards)
+            .map_err(|m| ("shards", m))?
+            .share(points);
+        if share > MAX_SHARD_POINTS {
+            return Err((
+                "point_ids",
+                format!("{share} points: a shard holds at most {MAX_SHARD_POINTS}"),
+            ));
+        }
+        if self.point_ids.len() != share {
+            return Err((
+                "point_ids",
+                format!(
+                    "lists {} points: shard {} of {} of a {points}-point plan holds {share}",
+                    self.point_ids.len(),
+                    self.shard,
+                    self.shards
+                ),
+            ));
+        }
+        let objectives = self.plan.objectives.len();
+        if !(2..=self.plan.columns.len()).contains(&objectives) {
+            return Err((
+                "plan.objectives",
+                format!(
+                    "{objectives} objectives: a plan has 2 to its number of columns ({})",
+                    self.plan.columns.len()
+                ),
+            ));
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]
@@ -166,6 +263,16 @@ mod tests {
                 .contains("neither is set")
         );
         assert!(Shard::from_environment(3, Some("x"), None).is_err());
+    }
+
+    #[test]
+    fn a_share_counts_the_positions_a_shard_holds() {
+        for (points, count) in [(24, 7), (5, 8), (1, 1), (100, 10)] {
+            for index in 0..count {
+                let s = Shard::new(index, count).unwrap();
+                assert_eq!(s.share(points), (0..points).filter(|&i| s.holds(i)).count());
+            }
+        }
     }
 
     #[test]

@@ -17,6 +17,8 @@ mod init;
 mod json;
 mod layout;
 mod manager_seam;
+#[cfg(unix)]
+mod merge;
 mod misses;
 mod no_silent_nonsense;
 #[cfg(target_os = "linux")]

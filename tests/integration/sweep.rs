@@ -14,14 +14,14 @@ fn root() -> PathBuf {
     crate::repo_root()
 }
 
-fn hevsize() -> Command {
+pub(crate) fn hevsize() -> Command {
     Command::cargo_bin("hevsize").expect("the hevsize binary is built")
 }
 
 /// A small plan: the mild hybrid on two built-in cycles, three EM sizes by four body masses,
 /// 24 points of plain ECMS runs; its vehicle path is absolute, which the plan's directory
 /// leaves as it is.
-fn small_plan(dir: &Path, body_masses: &str) -> PathBuf {
+pub(crate) fn small_plan(dir: &Path, body_masses: &str) -> PathBuf {
     let plan = dir.join("small.toml");
     fs::write(
         &plan,
@@ -54,10 +54,10 @@ goal = "maximise"
     plan
 }
 
-const MASSES: &str = "2800.0, 3000.0, 3200.0, 3400.0";
+pub(crate) const MASSES: &str = "2800.0, 3000.0, 3200.0, 3400.0";
 
 /// Runs `hevsize sweep --plan <plan> --out <out> <extra>` with a thread count; it must succeed.
-fn sweep(plan: &Path, out: &Path, extra: &[&str], threads: &str) {
+pub(crate) fn sweep(plan: &Path, out: &Path, extra: &[&str], threads: &str) {
     hevsize()
         .env("RAYON_NUM_THREADS", threads)
         .env_remove("SLURM_ARRAY_TASK_ID")
@@ -73,7 +73,7 @@ fn sweep(plan: &Path, out: &Path, extra: &[&str], threads: &str) {
 }
 
 /// `hevsize merge <dirs> --out <out>`: its exit code and stderr.
-fn merge(dirs: &[PathBuf], out: &Path) -> (i32, String) {
+pub(crate) fn merge(dirs: &[PathBuf], out: &Path) -> (i32, String) {
     let output = hevsize()
         .arg("merge")
         .args(dirs)
@@ -102,7 +102,7 @@ fn unsharded() -> &'static (tempfile::TempDir, PathBuf, PathBuf) {
     })
 }
 
-fn parts_of(parent: &Path, shards: usize) -> Vec<PathBuf> {
+pub(crate) fn parts_of(parent: &Path, shards: usize) -> Vec<PathBuf> {
     (0..shards)
         .map(|k| parent.join(format!("part-{k}-of-{shards}")))
         .collect()
@@ -316,7 +316,10 @@ fn duplicated_missing_and_foreign_shards_are_refused_by_name() {
     let edited = vec![parts[0].clone(), parts[1].clone(), copy];
     let (code, stderr) = merge(&edited, &out);
     assert_eq!(code, 2, "{stderr}");
-    assert!(stderr.contains("not the 8 its manifest lists"), "{stderr}");
+    assert!(
+        stderr.contains("copy-of-1/points.csv: holds") && stderr.contains("it was edited"),
+        "{stderr}"
+    );
 
     // nothing was written for the refused merges
     assert!(!out.exists());
