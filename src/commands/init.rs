@@ -62,7 +62,7 @@ pub fn run(args: &InitArgs) -> Result<(), Failure> {
     }
     for (name, bytes) in DATA {
         let path = dir.join(name);
-        if path.exists() && fs::read(&path).ok().as_deref() != Some(bytes) {
+        if path.exists() && !holds(&path, bytes) {
             return Err(exists(&path));
         }
     }
@@ -78,6 +78,13 @@ pub fn run(args: &InitArgs) -> Result<(), Failure> {
     Ok(())
 }
 
+/// Whether `path` is a regular file holding `bytes`: read within a limit above every file init
+/// writes, never blocking on a FIFO (`hevsize::input`).
+fn holds(path: &Path, bytes: &[u8]) -> bool {
+    hevsize::input::read_bytes(path, hevsize::input::Kind::FuelMap)
+        .is_ok_and(|there| there == bytes)
+}
+
 fn exists(path: &Path) -> Failure {
     Failure::Usage(format!(
         "{} exists: hevsize init never replaces a file; choose another --out",
@@ -89,7 +96,7 @@ fn exists(path: &Path) -> Failure {
 /// bytes go to a temporary file first, then a hard link puts them in place in one step, which
 /// fails rather than overwrite.
 fn write_new(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
-    if fs::read(path).ok().as_deref() == Some(bytes) {
+    if holds(path, bytes) {
         return Ok(());
     }
     let fail = |e: std::io::Error| Failure::Usage(format!("cannot write {}: {e}", path.display()));

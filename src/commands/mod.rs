@@ -80,12 +80,12 @@ impl Progress {
 }
 
 pub fn load(common: &CommonArgs) -> Result<Loaded, Failure> {
-    let vehicle = hevsize::spec::load(&common.vehicle)?;
-    let bytes = std::fs::read(&common.vehicle).unwrap_or_default();
+    let text = hevsize::spec::read(&common.vehicle)?;
+    let vehicle = hevsize::spec::parse(&common.vehicle, &text)?;
     let cycle = Cycle::load(&common.cycle)?;
     Ok(Loaded {
         vehicle,
-        fingerprint: hevsize::report::fingerprint(&bytes),
+        fingerprint: hevsize::report::fingerprint(text.as_bytes()),
         cycle,
     })
 }

@@ -76,11 +76,12 @@ impl Cycle {
                 ),
             });
         }
-        let text = std::fs::read_to_string(p).map_err(|e| CycleError {
-            source_name: name_or_path.to_string(),
-            line: None,
-            message: format!("cannot read the cycle file: {e}"),
-        })?;
+        let text =
+            crate::input::read_text(p, crate::input::Kind::Cycle).map_err(|e| CycleError {
+                source_name: name_or_path.to_string(),
+                line: None,
+                message: format!("cannot read the cycle file: {e}"),
+            })?;
         let stem = p.file_stem().and_then(|s| s.to_str()).unwrap_or("cycle");
         Self::parse_csv(stem, &text).map_err(|e| CycleError {
             source_name: name_or_path.to_string(),

@@ -26,7 +26,7 @@ fn cells(text: &str, line: &Range<usize>) -> Vec<Range<usize>> {
 /// is relative to the spec file. Errors give the CSV's file, line and column.
 pub(super) fn read(c: &Ctx, name: &str) -> Result<MapInput, SpecError> {
     let path = c.file.parent().unwrap_or(Path::new(".")).join(name);
-    let text = std::fs::read_to_string(&path).map_err(|e| {
+    let text = crate::input::read_text(&path, crate::input::Kind::FuelMap).map_err(|e| {
         c.err(
             "engine.fuel_map.csv",
             format!("cannot read {}: {e}", path.display()),

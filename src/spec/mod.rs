@@ -42,14 +42,18 @@ pub const SCHEMA_VERSION: u32 = 1;
 
 /// Reads and checks a vehicle spec file.
 pub fn load(path: &Path) -> Result<Vehicle, SpecError> {
-    let text = std::fs::read_to_string(path).map_err(|e| SpecError {
+    parse(path, &read(path)?)
+}
+
+/// Reads a vehicle spec file's text (a regular file within the spec's size limit, UTF-8).
+pub fn read(path: &Path) -> Result<String, SpecError> {
+    crate::input::read_text(path, crate::input::Kind::Spec).map_err(|e| SpecError {
         file: path.to_path_buf(),
         text: String::new(),
         span: None,
         field: String::new(),
         message: format!("cannot read the spec file: {e}"),
-    })?;
-    parse(path, &text)
+    })
 }
 
 /// Checks spec text; `path` names it in errors and anchors relative file names in it.

@@ -215,7 +215,7 @@ pub(super) fn plan_error(
 
 /// Reads and checks a plan file.
 pub fn load(path: &Path) -> Result<Plan, SpecError> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
+    let text = crate::input::read_text(path, crate::input::Kind::Plan).map_err(|e| {
         plan_error(
             path,
             "",

@@ -11,6 +11,7 @@ use super::{
     PlanUtilityFactor, PlanVehicle, RangeSpec, plan_error,
 };
 use crate::cycle::Cycle;
+use crate::input::{self, Kind};
 use crate::report::fingerprint;
 use crate::spec::SpecError;
 use crate::sweep::evaluate::Evaluation;
@@ -34,7 +35,7 @@ pub(super) fn plan_vehicles(
     for v in list.get_ref() {
         let label = v.get_ref().clone();
         let resolved = dir.join(&label);
-        let bytes = std::fs::read(&resolved).map_err(|e| {
+        let bytes = input::read_bytes(&resolved, Kind::Spec).map_err(|e| {
             err(
                 v.span(),
                 "vehicles",
@@ -86,8 +87,14 @@ pub(super) fn plan_cycles(
     for c in list.get_ref() {
         let label = c.get_ref().clone();
         let resolved = dir.join(&label);
-        let (cycle, identity) = if resolved.is_file() {
-            let bytes = std::fs::read(&resolved).unwrap_or_default();
+        let (cycle, identity) = if resolved.exists() {
+            let bytes = input::read_bytes(&resolved, Kind::Cycle).map_err(|e| {
+                err(
+                    c.span(),
+                    "cycles",
+                    format!("cannot read the cycle {}: {e}", resolved.display()),
+                )
+            })?;
             let cycle = Cycle::load(&resolved.to_string_lossy())
                 .map_err(|e| err(c.span(), "cycles", e.to_string()))?;
             (cycle, fingerprint(&bytes))
@@ -152,8 +159,13 @@ pub(super) fn plan_utility_factors(
     for u in list.get_ref() {
         let label = u.get_ref().clone();
         let resolved = dir.join(&label);
-        let (curve, identity) = if resolved.is_file() {
-            let bytes = std::fs::read(&resolved).unwrap_or_default();
+        let (curve, identity) = if resolved.exists() {
+            let bytes = input::read_bytes(&resolved, Kind::UtilityFactor).map_err(|e| {
+                err(
+                    u.span(),
+                    format!("cannot read the curve {}: {e}", resolved.display()),
+                )
+            })?;
             let curve = UtilityFactor::resolve(&resolved.to_string_lossy())
                 .map_err(|e| err(u.span(), e.to_string()))?;
             (curve, fingerprint(&bytes))

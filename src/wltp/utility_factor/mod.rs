@@ -12,6 +12,7 @@
 //! its own coefficients and d_n, or a table of (distance, UF) points joined by straight lines
 //! (which keeps a monotone table monotone). Every curve is checked to be non-decreasing in [0, 1].
 
+use crate::input::Kind;
 use std::path::Path;
 
 mod file;
@@ -134,7 +135,7 @@ impl UtilityFactor {
     /// points).
     pub fn from_file(path: &Path) -> Result<Self, UfError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| UfError {
+        let text = crate::input::read_text(path, Kind::UtilityFactor).map_err(|e| UfError {
             file: file.clone(),
             line: None,
             field: String::new(),

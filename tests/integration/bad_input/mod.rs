@@ -8,6 +8,8 @@
 mod cycles;
 mod flags;
 mod infeasible;
+#[cfg(unix)]
+mod input_files;
 mod spec_body;
 mod spec_electric_drive;
 mod spec_engine;
