@@ -57,7 +57,7 @@ pub fn show(v: f64) -> String {
 
 /// A parser message with every number of more than 20 characters in scientific notation (serde
 /// writes `1e308` out in full).
-pub(super) fn shorten_numbers(message: &str) -> String {
+pub fn shorten_numbers(message: &str) -> String {
     let mut out = String::with_capacity(message.len());
     let mut rest = message;
     while let Some(start) = rest.find(|ch: char| ch.is_ascii_digit()) {

@@ -30,10 +30,9 @@ mod vehicle;
 
 use std::path::Path;
 
-pub use error::{SpecError, show};
+pub use error::{SpecError, shorten_numbers, show};
 
 use crate::vehicle::Vehicle;
-use error::shorten_numbers;
 use locate::Ctx;
 use schema::{SPolicySpec, SpecFile};
 

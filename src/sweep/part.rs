@@ -43,8 +43,23 @@ pub fn read_part(dir: &Path) -> Result<Part, MergeError> {
     let text = input::read_text(&file, Kind::Manifest)
         .map_err(|e| bad(None, "", format!("cannot read it: {e}")))?;
     let manifest: Manifest = toml::from_str(&text).map_err(|e| {
-        let line = e.span().map(|s| text[..s.start].matches('\n').count() + 1);
-        bad(line, "", e.message().trim().to_string())
+        let start = e.span().map(|s| s.start);
+        let line = start.map(|s| text[..s].matches('\n').count() + 1);
+        // The key of the line the error points at (a value of the wrong type or range).
+        let key = start
+            .and_then(|s| {
+                text[text[..s].rfind('\n').map_or(0, |n| n + 1)..]
+                    .lines()
+                    .next()
+            })
+            .and_then(|l| l.split_once('='))
+            .map_or("", |(k, _)| k.trim());
+        let message = crate::spec::shorten_numbers(e.message().trim());
+        bad(
+            line,
+            key,
+            format!("{message} (the manifest as a shard writes it is valid: rerun the shard)"),
+        )
     })?;
     manifest
         .check()

@@ -133,6 +133,13 @@ fn every_manifest_number_is_bounded_before_anything_is_sized_by_it() {
         ),
         ("shards = 2", "shards = 2000000000", "shards", "1 to 100000"),
         ("shards = 2", "shards = 0", "shards", "1 to 100000"),
+        ("shards = 2", "shards = -1", "shards", "expected usize"),
+        (
+            "size_bytes = ",
+            "size_bytes = 1e99\n#",
+            "size_bytes",
+            "floating point `1e99`, expected u64",
+        ),
         ("shard = 0", "shard = 5", "shard", "numbered 0 to 1"),
         (
             "points = 24",
@@ -161,8 +168,12 @@ fn every_manifest_number_is_bounded_before_anything_is_sized_by_it() {
         let out = dir.path().join("merged");
         let (code, stderr, json) = merge_json(&parts, &out);
         assert_eq!(code, 2, "{to:?}: {stderr}");
-        let said = format!("{}: `{field}`: ", parts[0].join("manifest.toml").display());
-        assert!(stderr.contains(&said), "{to:?}: `{said}` not in: {stderr}");
+        let file = parts[0].join("manifest.toml").display().to_string();
+        let said = format!("`{field}`: ");
+        assert!(
+            stderr.contains(&file) && stderr.contains(&said),
+            "{to:?}: `{file}` and `{said}` not in: {stderr}"
+        );
         assert!(stderr.contains(valid), "{to:?}: `{valid}` not in: {stderr}");
         assert_eq!(json["field"], field, "{json}");
         assert!(!out.exists());
