@@ -1,4 +1,6 @@
-//! A digest of a file's bytes, to tell whether a file is still the one hevsize wrote.
+//! Digests of bytes: of a file, to tell whether it is still the one hevsize wrote
+//! ([`digest_hex`]), and of a spec or a plan, to name what a summary was computed from
+//! ([`fnv1a64_hex`]).
 //!
 //! XXH64 with seed 0 (Yann Collet's xxHash, 64-bit variant, after its published specification
 //! `doc/xxhash_spec.md`), written as 16 lower-case hex digits. It finds an edit, a truncation or
@@ -12,6 +14,20 @@ const PRIME_2: u64 = 0xC2B2_AE3D_27D4_EB4F;
 const PRIME_3: u64 = 0x1656_67B1_9E37_79F9;
 const PRIME_4: u64 = 0x85EB_CA77_C2B2_AE63;
 const PRIME_5: u64 = 0x27D4_EB2F_1656_67C5;
+
+/// FNV-1a's 64-bit offset basis and prime (Fowler, Noll and Vo).
+const FNV_OFFSET_BASIS: u64 = 0xcbf2_9ce4_8422_2325;
+const FNV_PRIME: u64 = 0x0000_0100_0000_01b3;
+
+/// The FNV-1a 64-bit digest of `bytes`, as 16 lower-case hex digits: the spec and plan
+/// fingerprints of summaries and sweep points (short inputs; kept so that their digests stay
+/// what earlier reports hold).
+pub fn fnv1a64_hex(bytes: &[u8]) -> String {
+    let hash = bytes.iter().fold(FNV_OFFSET_BASIS, |hash, &b| {
+        (hash ^ u64::from(b)).wrapping_mul(FNV_PRIME)
+    });
+    format!("{hash:016x}")
+}
 
 /// The XXH64 digest (seed 0) of `bytes`, as 16 lower-case hex digits.
 pub fn digest_hex(bytes: &[u8]) -> String {
@@ -97,7 +113,27 @@ fn le_u64(word: &[u8]) -> u64 {
 
 #[cfg(test)]
 mod tests {
-    use super::digest_hex;
+    use super::{digest_hex, fnv1a64_hex};
+
+    /// The published FNV-1a 64-bit test vectors.
+    #[test]
+    fn fnv1a64_test_vectors() {
+        assert_eq!(fnv1a64_hex(b""), "cbf29ce484222325");
+        assert_eq!(fnv1a64_hex(b"a"), "af63dc4c8601ec8c");
+        assert_eq!(fnv1a64_hex(b"foobar"), "85944171f73967e8");
+    }
+
+    #[test]
+    fn always_sixteen_digits() {
+        // some input has a digest with leading zero digits; the width stays 16
+        for digest in [digest_hex, fnv1a64_hex] {
+            let short = (0u32..100_000)
+                .map(|i| digest(&i.to_le_bytes()))
+                .find(|d| d.starts_with('0'))
+                .expect("a digest below 2^60 among 100 000 inputs");
+            assert_eq!(short.len(), 16);
+        }
+    }
 
     /// Digests computed independently with the reference implementation (the `xxhash` Python
     /// package's XXH64, seed 0): every path of the algorithm (under 32 bytes, whole stripes, the
