@@ -57,8 +57,34 @@ pub(super) fn parent_and_name(real: &Path) -> (PathBuf, String) {
 
 /// What is at the out dir's place, or why a report may not go there: an empty directory or a
 /// report is used only if it may be written (its mode and the user's rights), and a report only
-/// if it holds nothing but the files its marker lists, as they were written.
+/// if it holds nothing but the files its marker lists, as they were written. A look during which
+/// a concurrent run moved another directory into the place is taken again, so that no verdict
+/// mixes two directories.
 pub(super) fn classify(dir: &Path) -> Result<Existing, String> {
+    for _ in 0..MAX_ATTEMPTS {
+        let before = identity(dir);
+        let verdict = classify_once(dir);
+        if identity(dir) == before {
+            return verdict;
+        }
+    }
+    Err(format!(
+        "concurrent runs replaced it {MAX_ATTEMPTS} times while this one looked at it"
+    ))
+}
+
+/// The device and inode of what is at `dir` (`None` if nothing is), which a rename into the
+/// place changes.
+fn identity(dir: &Path) -> Option<(u64, u64)> {
+    let meta = fs::symlink_metadata(dir).ok()?;
+    #[cfg(unix)]
+    let inode = std::os::unix::fs::MetadataExt::ino(&meta);
+    #[cfg(not(unix))]
+    let inode = 0;
+    Some((device(&meta), inode))
+}
+
+fn classify_once(dir: &Path) -> Result<Existing, String> {
     let meta = match fs::symlink_metadata(dir) {
         Ok(m) => m,
         Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Existing::Absent),

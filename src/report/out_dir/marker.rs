@@ -192,5 +192,28 @@ pub(super) fn device(meta: &fs::Metadata) -> u64 {
 pub(super) fn lock_marker(dir: &Path) -> Option<File> {
     let file = open_regular(&dir.join(MARKER)).ok()?;
     file.try_lock().ok()?;
-    Some(file)
+    still_the_marker(dir, file)
+}
+
+/// Takes the lock of `dir`'s marker, waiting while another run holds it (a run that is putting
+/// its report there, or moving the report aside: neither waits on anything itself); `None` when
+/// the marker is gone or the directory was replaced meanwhile (its marker is another file now).
+pub(super) fn wait_for_marker(dir: &Path) -> Option<File> {
+    let file = open_regular(&dir.join(MARKER)).ok()?;
+    file.lock().ok()?;
+    still_the_marker(dir, file)
+}
+
+/// The locked `file` if it is still `dir`'s marker: a run that removed the marker (or moved its
+/// directory away) before this one got the lock leaves it a file that is no longer there.
+fn still_the_marker(dir: &Path, file: File) -> Option<File> {
+    let now = fs::symlink_metadata(dir.join(MARKER)).ok()?;
+    let locked = file.metadata().ok()?;
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt as _;
+        ((now.dev(), now.ino()) == (locked.dev(), locked.ino())).then_some(file)
+    }
+    #[cfg(not(unix))]
+    (now.len() == locked.len()).then_some(file)
 }

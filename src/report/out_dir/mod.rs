@@ -28,7 +28,8 @@
 //! Leftovers of a killed run carry those names. The next run into `NAME` removes those whose
 //! marker is not locked (their run is gone, in whatever pid namespace it ran), after restoring a
 //! backup when `NAME` is missing. A directory with such a name but no marker is left alone and
-//! reported, unless it is empty and a minute old (a run killed before it wrote its marker).
+//! reported, unless it is empty, or holds only a marker not yet written, and is a minute old (a
+//! run killed before it wrote its marker).
 
 mod classify;
 mod marker;
@@ -221,8 +222,8 @@ impl OutDir {
                 Existing::Empty => keep_mode_and_owner(&self.target, &self.staging)
                     .and_then(|()| self.swap())
                     .map(Some),
-                Existing::Report => match lock_marker(&self.target) {
-                    // another run is swapping it, or it moved: look again
+                Existing::Report => match wait_for_marker(&self.target) {
+                    // it moved while this run waited: look again
                     None => continue,
                     Some(lock) => {
                         earlier_lock = Some(lock);

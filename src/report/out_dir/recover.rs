@@ -10,9 +10,10 @@ use crate::digest::digest_hex;
 /// The longest out dir name that leftover names carry whole: with `.`, `.partial-`, a pid and a
 /// serial the name stays within the 255 bytes a file name may have.
 const STEM_MAX_BYTES: usize = 200;
-/// An empty directory named like a staging directory is a run's that was killed before it wrote
-/// its marker once it is this old; a live run writes its marker within microseconds.
-const EMPTY_LEFTOVER_AGE_S: u64 = 60;
+/// A staging directory without a marker, or with one not yet written, is a run's that was killed
+/// before it wrote its marker once it is this old; a live run writes and locks its marker within
+/// microseconds of creating the directory.
+const UNWRITTEN_LEFTOVER_AGE_S: u64 = 60;
 
 /// The out dir's name as leftover names carry it: whole, or for a long name its start and a
 /// digest of the whole.
@@ -100,11 +101,19 @@ pub(super) fn recover(parent: &Path, name: &str, target: &Path, notes: &mut Vec<
         if !fs::symlink_metadata(&path).is_ok_and(|m| m.is_dir()) {
             continue;
         }
+        // One listing: a run creates its marker before anything else, so entries without the
+        // marker are not a run's, and no entries may be a run's that is about to write it.
+        let Ok(entries) = fs::read_dir(&path).and_then(|e| e.collect::<io::Result<Vec<_>>>())
+        else {
+            continue;
+        };
+        if !entries.iter().any(|e| e.file_name() == MARKER) {
+            unmarked(&path, entries.is_empty(), notes);
+            continue;
+        }
         match fs::symlink_metadata(path.join(MARKER)) {
-            Err(_) => {
-                unmarked(&path, notes);
-                continue;
-            }
+            // removed since the listing: a run is removing the directory
+            Err(_) => continue,
             Ok(m) if !m.is_file() => {
                 notes.push(format!(
                     "left {} alone: it is named like a leftover of an interrupted hevsize run, \
@@ -121,8 +130,17 @@ pub(super) fn recover(parent: &Path, name: &str, target: &Path, notes: &mut Vec<
         };
         let complete = match read_marker(&path) {
             Ok(marker) => marker.complete,
-            Err(MarkerFault::Unreadable(_)) if kind == Leftover::Staging => false,
-            Err(_) => {
+            // Not yet written: a run killed between creating its marker and writing it, or a
+            // live one in the instant before it locks it, which a minute tells apart.
+            Err(MarkerFault::Unreadable(_)) if kind == Leftover::Staging => {
+                if !a_minute_old(&path.join(MARKER)) {
+                    continue;
+                }
+                false
+            }
+            // removed since the lock was taken: a run is removing the directory
+            Err(MarkerFault::Missing) => continue,
+            Err(MarkerFault::Unreadable(_)) => {
                 notes.push(format!(
                     "left {} alone: it is named like a leftover of an interrupted hevsize run, \
                      but its {MARKER} is not one hevsize wrote",
@@ -185,14 +203,8 @@ fn restore_backup(dead: &mut Vec<Dead>, target: &Path, notes: &mut Vec<String>) 
 
 /// A directory named like a leftover without a marker: removed if it is empty and old (a run
 /// killed before it wrote its marker), else a user's, left alone with a note.
-fn unmarked(path: &Path, notes: &mut Vec<String>) {
-    let empty = fs::read_dir(path).is_ok_and(|mut e| e.next().is_none());
-    let age_s = fs::symlink_metadata(path)
-        .and_then(|m| m.modified())
-        .ok()
-        .and_then(|t| t.elapsed().ok())
-        .map_or(0, |d| d.as_secs());
-    if empty && age_s >= EMPTY_LEFTOVER_AGE_S {
+fn unmarked(path: &Path, empty: bool, notes: &mut Vec<String>) {
+    if empty && a_minute_old(path) {
         if fs::remove_dir(path).is_ok() {
             notes.push(format!(
                 "removed {}, an empty directory left by an interrupted run",
@@ -206,4 +218,13 @@ fn unmarked(path: &Path, notes: &mut Vec<String>) {
             path.display()
         ));
     }
+}
+
+/// Whether `path` was last modified at least [`UNWRITTEN_LEFTOVER_AGE_S`] ago.
+fn a_minute_old(path: &Path) -> bool {
+    fs::symlink_metadata(path)
+        .and_then(|m| m.modified())
+        .ok()
+        .and_then(|t| t.elapsed().ok())
+        .is_some_and(|d| d.as_secs() >= UNWRITTEN_LEFTOVER_AGE_S)
 }

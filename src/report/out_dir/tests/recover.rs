@@ -10,10 +10,21 @@ fn leftovers_of_dead_runs_are_removed_and_unmarked_ones_kept() {
     // pid 1 is alive here, as the pid of a run in another pid namespace is: the lock tells
     dead_marked_dir(&dir.path().join(".out.partial-1-0"), "staged", false);
     dead_marked_dir(&dir.path().join(".out.backup-1-1"), "backup", true);
-    // killed between creating the marker and writing it: a 0-byte marker
+    // killed between creating the marker and writing it: a 0-byte marker, a minute old; one
+    // just made may be a live run's in the instant before it locks it, and is kept
+    let minute_ago = std::time::SystemTime::now() - std::time::Duration::from_secs(61);
     let torn = dir.path().join(".out.partial-1-2");
     fs::create_dir(&torn).unwrap();
     fs::write(torn.join(MARKER), "").unwrap();
+    File::options()
+        .write(true)
+        .open(torn.join(MARKER))
+        .unwrap()
+        .set_modified(minute_ago)
+        .unwrap();
+    let just_made = dir.path().join(".out.partial-1-7");
+    fs::create_dir(&just_made).unwrap();
+    fs::write(just_made.join(MARKER), "").unwrap();
     // a user's directory of such a name, without the marker
     let user = dir.path().join(".out.partial-1-3");
     fs::create_dir(&user).unwrap();
@@ -36,6 +47,7 @@ fn leftovers_of_dead_runs_are_removed_and_unmarked_ones_kept() {
         ".out.partial-1-4".to_string(),
         ".out.partial-1-5".to_string(),
         ".out.partial-1-6".to_string(),
+        ".out.partial-1-7".to_string(),
     ];
     expected.sort();
     assert_eq!(names(dir.path()), expected);
@@ -65,7 +77,6 @@ fn leftovers_of_dead_runs_are_removed_and_unmarked_ones_kept() {
         "{notes}"
     );
     // once a minute old, the empty one is a dead run's
-    let minute_ago = std::time::SystemTime::now() - std::time::Duration::from_secs(61);
     fs::File::open(&fresh)
         .unwrap()
         .set_modified(minute_ago)
