@@ -8,9 +8,9 @@
 
 mod common;
 
+use hevsize::control::equivalence::SPolicy;
 use hevsize::cycle::Cycle;
 use hevsize::demand::Demand;
-use hevsize::ems::equivalence::SPolicy;
 use hevsize::sim::{Manager, Options, Run, Start, simulate};
 use hevsize::vehicle::Vehicle;
 

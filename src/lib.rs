@@ -21,10 +21,11 @@
 //! Data flows one way: spec → vehicle → demand → energy manager and plant (`sim`) → procedures.
 //! The energy manager is a seam: [`ems::EnergyManager`], driven by [`sim::drive`]. Beside the
 //! ECMS ([`ems::ecms::EcmsManager`], its `s` constant, by SoC hysteresis or adaptive:
-//! [`ems::adaptive`]) the DP's least-fuel charge-sustaining policy ([`ems::dp`]) runs through
+//! [`control::adaptive`]) the DP's least-fuel charge-sustaining policy ([`ems::dp`]) runs through
 //! the plant as a replay ([`ems::replay::ReplayManager`]), as one call in [`sizing::dp::run`].
 //! Nothing in the library prints, reads the clock or touches the terminal.
 
+pub mod control;
 pub mod cycle;
 pub mod demand;
 pub mod digest;

@@ -1,7 +1,6 @@
 //! A checked vehicle: the components in SI units, as `spec` builds them.
 
-/// The ECMS settings live with the managers; re-exported here, where the vehicle carries them.
-pub use crate::ems::settings::EcmsSettings;
+use crate::control::settings::EcmsSettings;
 use crate::powertrain::{
     battery::Battery, engine::Engine, motor::Motor, road::Body, transmission::Transmission,
 };

@@ -14,9 +14,9 @@
 //! with battery efficiencies taken as one in the controller (paper section 4.2).
 
 use super::candidates::Candidates;
-use super::equivalence::{Level, SPolicy};
-use super::settings::EcmsSettings;
 use super::{Decision, EnergyManager, Shortfall, Split};
+use crate::control::settings::EcmsSettings;
+use crate::control::{equivalence::SPolicy, level::Level};
 use crate::demand::{StepDemand, StepKind};
 use crate::powertrain::transmission::Converter;
 use crate::powertrain::{battery::Battery, engine::Engine, motor::Motor};

@@ -7,13 +7,10 @@
 
 use crate::demand::StepDemand;
 
-pub mod adaptive;
 pub mod candidates;
 pub mod dp;
 pub mod ecms;
-pub mod equivalence;
 pub mod replay;
-pub mod settings;
 
 /// A per-step controller of the hybrid powertrain.
 pub trait EnergyManager {

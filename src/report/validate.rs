@@ -4,8 +4,8 @@
 use serde::Serialize;
 
 use super::cycle_info::CycleInfo;
+use crate::control::equivalence::SPolicy;
 use crate::cycle::Cycle;
-use crate::ems::equivalence::SPolicy;
 use crate::powertrain::RPM_TO_RAD_S;
 use crate::sizing::pack::{PackDesign, design_pack};
 use crate::vehicle::Vehicle;

@@ -13,9 +13,9 @@
 //! energy manager is a seam: [`drive`] takes any [`EnergyManager`]; [`simulate`] runs the
 //! built-in ones ([`Manager`]).
 
+use crate::control::{equivalence::SPolicy, level::Level};
 use crate::demand::{Demand, StepDemand};
 use crate::ems::ecms::{Ecms, EcmsManager};
-use crate::ems::equivalence::{Level, SPolicy};
 use crate::ems::replay::ReplayManager;
 use crate::ems::{Decision, EnergyManager, Mode, Split};
 use crate::vehicle::Vehicle;

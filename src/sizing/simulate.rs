@@ -7,10 +7,10 @@ use serde::Serialize;
 
 use super::checks::{ParamError, between};
 use super::dp::{self, DEFAULT_SOC_POINTS, DpReport, DpRun, DpRunError, MAX_SOC_POINTS};
+use crate::control::equivalence::SPolicy;
 use crate::cycle::Cycle;
 use crate::demand::Demand;
 use crate::ems::dp::MIN_SOC_POINTS;
-use crate::ems::equivalence::SPolicy;
 use crate::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
 use crate::vehicle::Vehicle;
 use crate::wltp::charge_sustaining::{CsCheck, TuneError, balance_fraction, tune_s};

@@ -7,9 +7,9 @@ use super::bounds::{
 use super::error::SpecError;
 use super::locate::Ctx;
 use super::schema::{EcmsSpec, SPolicySpec};
-use crate::ems::adaptive::{Adaptive, PiGains};
-use crate::ems::equivalence::{Hysteresis, SPolicy};
-use crate::ems::settings::EcmsSettings;
+use crate::control::adaptive::{Adaptive, PiGains};
+use crate::control::equivalence::{Hysteresis, SPolicy};
+use crate::control::settings::EcmsSettings;
 use crate::powertrain::battery::Battery;
 
 /// The ECMS settings; the hysteresis bands and the adaptive reference must lie inside

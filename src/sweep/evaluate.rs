@@ -1,8 +1,8 @@
 //! What a sweep runs at each point, and the result columns each evaluation gives.
 
+use crate::control::equivalence::SPolicy;
 use crate::cycle::Cycle;
 use crate::demand::Demand;
-use crate::ems::equivalence::SPolicy;
 use crate::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
 use crate::sizing::capacity::{MAX_CAPACITY_KWH, MIN_CAPACITY_KWH, evaluate_capacity};
 use crate::sizing::ice_only::ice_only_run;

@@ -16,7 +16,7 @@
 //! between neighbouring capacities. With `[ecms.adaptive]` gains, the transition and
 //! confirmation cycles therefore run S_low until the SoC falls below soc_max_1 and from then on,
 //! for good, the adaptive ECMS around soc_max_1 starting from S_mid
-//! ([`crate::ems::adaptive`]): the vehicle's charge-sustaining operation, held at the paper's
+//! ([`crate::control::adaptive`]): the vehicle's charge-sustaining operation, held at the paper's
 //! 25 % level. S_mid is tuned on the confirmation cycle's balance as before; the SoC feedback
 //! makes that balance a smooth function of S_mid, so FC_CS is the fuel of a charge-sustaining
 //! run of that pack from that SoC (tests/integration/cd_cs_ground.rs checks it against a
@@ -27,12 +27,13 @@ use serde::Serialize;
 use super::charge_sustaining::{CsCheck, balance_fraction, tune_s};
 use super::ovc::{charge_depleting_range_km, equivalent_all_electric_range_km, weighted_value};
 use super::utility_factor::UtilityFactor;
+use crate::control::adaptive::Adaptive;
+use crate::control::settings::EcmsSettings;
+use crate::control::{equivalence::SPolicy, level::Level};
 use crate::cycle::Cycle;
 use crate::demand::Demand;
-use crate::ems::adaptive::Adaptive;
-use crate::ems::equivalence::{Level, SPolicy};
 use crate::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
-use crate::vehicle::{EcmsSettings, Vehicle};
+use crate::vehicle::Vehicle;
 
 /// The most cycles a test may take before it is called infeasible.
 pub const MAX_CYCLES: usize = 40;

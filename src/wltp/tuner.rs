@@ -1,7 +1,7 @@
 //! The root finder behind the charge-sustaining tuner ([`super::charge_sustaining::tune_s`]):
 //! the `s` at which a run's battery energy change is zero, within the balance allowance.
 //!
-//! Under the adaptive policy (`ems::adaptive`) the change is a continuous, rising
+//! Under the adaptive policy (`control::adaptive`) the change is a continuous, rising
 //! function of `s0` (the SoC feedback holds the mean `s` at the sustaining one, and `s0` only
 //! shifts the SoC the run ends at), so a secant step from a first guess usually lands inside the
 //! allowance in two or three runs. The search keeps a bracket once it has one and then steps by
@@ -10,12 +10,13 @@
 //! `[s_min, s_max]`.
 
 use super::charge_sustaining::{TuneError, Tuned, balance_fraction, tune_s};
+use crate::control::adaptive::Adaptive;
+use crate::control::equivalence::SPolicy;
+use crate::control::settings::EcmsSettings;
 use crate::cycle::Cycle;
 use crate::demand::Demand;
-use crate::ems::adaptive::Adaptive;
-use crate::ems::equivalence::SPolicy;
 use crate::sim::{Manager, Options, Start, simulate};
-use crate::vehicle::{EcmsSettings, Vehicle};
+use crate::vehicle::Vehicle;
 
 /// The policy of a charge-sustaining run from `soc` at sustaining factor `s`: the adaptive
 /// policy around that SoC when the vehicle gives adaptive gains, else the constant `s` (which

@@ -93,7 +93,7 @@ fn conventional_run(v: &Vehicle, cycle: &Cycle, soc: f64) -> Run {
         &conventional,
         cycle.phases.len(),
         Manager::IceOnly,
-        Start::new(soc, hevsize::ems::equivalence::Level::Mid),
+        Start::new(soc, hevsize::control::level::Level::Mid),
         Options::default(),
     )
     .expect("the engine alone follows the cycle")

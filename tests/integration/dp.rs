@@ -3,11 +3,11 @@
 //! ending as low, converges on its SoC grid, and sustains charge on the built-in cycles.
 
 use assert_cmd::Command;
+use hevsize::control::equivalence::SPolicy;
 use hevsize::cycle::Cycle;
 use hevsize::demand::Demand;
 use hevsize::ems::dp::candidates::step_candidates;
 use hevsize::ems::dp::{DEFAULT_BAND_WH, DpSettings, Solution, solve};
-use hevsize::ems::equivalence::SPolicy;
 use hevsize::sim::{Manager, Options, Run, Start, simulate};
 use hevsize::vehicle::Vehicle;
 use hevsize::wltp::charge_sustaining::{CsCheck, balance_fraction, tune_s};
@@ -47,7 +47,7 @@ pub fn replay(v: &Vehicle, demand: &Demand, cycle: &Cycle, soc: f64, s: &Solutio
         demand,
         cycle.phases.len(),
         Manager::Replay(&s.splits),
-        Start::new(soc, hevsize::ems::equivalence::Level::Mid),
+        Start::new(soc, hevsize::control::level::Level::Mid),
         Options::default(),
     )
     .expect("the replay runs")
@@ -157,7 +157,7 @@ fn dp_is_never_above_a_balanced_constant_s_ecms_run() {
         let cycle = Cycle::wltc_class3b();
         let demand = Demand::new(&v, &cycle, v.drive.battery.mass_kg());
         let soc = start_soc(stem);
-        let start = Start::new(soc, hevsize::ems::equivalence::Level::Mid);
+        let start = Start::new(soc, hevsize::control::level::Level::Mid);
         let ecms = |s: f64| {
             simulate(
                 &v,
@@ -335,7 +335,7 @@ fn every_ecms_decision_is_a_dp_candidate() {
                 &demand,
                 cycle.phases.len(),
                 Manager::Ecms(SPolicy::Constant(s)),
-                Start::new(soc, hevsize::ems::equivalence::Level::Mid),
+                Start::new(soc, hevsize::control::level::Level::Mid),
                 Options {
                     keep_trace: true,
                     ..Options::default()

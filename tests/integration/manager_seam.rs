@@ -2,9 +2,9 @@
 //! loop. A replay of the ECMS's own splits, read back from its trace, must give the ECMS's run
 //! to the bit: the loop, not the manager, owns the plant and the totals.
 
+use hevsize::control::equivalence::SPolicy;
 use hevsize::cycle::Cycle;
 use hevsize::demand::{Demand, StepDemand};
-use hevsize::ems::equivalence::SPolicy;
 use hevsize::ems::{Decision, EnergyManager, Shortfall, Split};
 use hevsize::sim::{Manager, Options, Plant, Start, drive, simulate};
 

@@ -2,9 +2,9 @@
 //! misses allowed, a step the powertrain cannot meet delivers what it can and counts one miss,
 //! whether the engine runs alone or the ECMS splits the demand.
 
+use hevsize::control::equivalence::SPolicy;
 use hevsize::cycle::Cycle;
 use hevsize::demand::{Demand, StepKind};
-use hevsize::ems::equivalence::SPolicy;
 use hevsize::sim::{Manager, Options, Run, Start, simulate};
 use hevsize::vehicle::Vehicle;
 

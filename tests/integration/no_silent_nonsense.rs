@@ -23,7 +23,7 @@ fn ice_only(v: &Vehicle, cycle: &Cycle) -> (f64, Vec<hevsize::sizing::power::Bra
         &demand,
         cycle.phases.len(),
         Manager::IceOnly,
-        Start::new(0.5, hevsize::ems::equivalence::Level::Mid),
+        Start::new(0.5, hevsize::control::level::Level::Mid),
         Options::default(),
     )
     .unwrap();

@@ -18,10 +18,11 @@ use std::sync::OnceLock;
 use proptest::prelude::*;
 use proptest::test_runner::{Config as ProptestConfig, RngSeed};
 
+use hevsize::control::equivalence::SPolicy;
+use hevsize::control::settings::EcmsSettings;
 use hevsize::cycle::Cycle;
 use hevsize::demand::{Demand, StepDemand, StepKind};
 use hevsize::ems::ecms::Ecms;
-use hevsize::ems::equivalence::SPolicy;
 use hevsize::powertrain::battery::{Battery, Cell, PowerLimit};
 use hevsize::powertrain::motor::Motor;
 use hevsize::powertrain::road::{Body, RoadLoad};
@@ -29,7 +30,7 @@ use hevsize::powertrain::transmission::Converter;
 use hevsize::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
 use hevsize::sizing::power::{BrakingPoint, recovered_energy_share};
 use hevsize::table::{Table1, Table2};
-use hevsize::vehicle::{Auxiliary, EcmsSettings, Vehicle};
+use hevsize::vehicle::{Auxiliary, Vehicle};
 use hevsize::wltp::utility_factor::{BUILT_IN, UtilityFactor};
 
 /// Cases for the cheap properties.

@@ -2,10 +2,10 @@
 //! and with the converter open, the auxiliaries are paid by the idling engine through the EM
 //! (idle charging) once the battery is at its floor.
 
+use hevsize::control::equivalence::SPolicy;
 use hevsize::cycle::Cycle;
 use hevsize::demand::Demand;
 use hevsize::ems::Mode;
-use hevsize::ems::equivalence::SPolicy;
 use hevsize::sim::{Manager, Options, Run, Start, simulate};
 use hevsize::vehicle::Vehicle;
 

@@ -6,9 +6,9 @@ use super::{
     BatteryNeed, BrakingPoint, battery_need, braking_energy_j, braking_points,
     recovered_energy_share,
 };
+use crate::control::equivalence::SPolicy;
 use crate::cycle::Cycle;
 use crate::demand::Demand;
-use crate::ems::equivalence::SPolicy;
 use crate::powertrain::RPM_TO_RAD_S;
 use crate::sim::{Manager, Options, Run, Start, simulate};
 use crate::sizing::pack::{PackDesign, design_pack};

@@ -8,15 +8,7 @@
 //! - Adaptive ([`Adaptive`]): `s` corrected from the SoC error, proportional-integral.
 
 use super::adaptive::Adaptive;
-
-/// The three levels of the hysteresis policy.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Level {
-    Low,
-    Mid,
-    High,
-}
+use super::level::Level;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Hysteresis {

@@ -15,7 +15,7 @@
 //! without going back: the charge-sustaining operation of GTR 15 Annex 8, which the WLTP
 //! confirmation cycle must show.
 
-use super::equivalence::Level;
+use super::level::Level;
 
 /// The gains of the proportional-integral correction.
 #[derive(Debug, Clone, Copy, PartialEq)]
