@@ -154,7 +154,7 @@ pub fn finish<T: serde::Serialize>(
 /// Serialises a summary as TOML, its numbers written by the precision policy
 /// (`hevsize::report::precision`).
 pub fn to_toml<T: serde::Serialize>(value: &T) -> String {
-    toml::to_string(&rounded(value)).expect("summaries are tables of numbers, strings and arrays")
+    hevsize::report::toml_text::to_text(rounded(value))
 }
 
 /// Serialises a value as JSON.

@@ -16,6 +16,7 @@ pub mod render;
 pub mod simulate;
 pub mod summary;
 pub mod sweep;
+pub mod toml_text;
 pub mod trace;
 pub mod validate;
 
