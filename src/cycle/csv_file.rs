@@ -1,6 +1,10 @@
 //! A cycle from CSV text: the columns, the checks of every sample, the phases.
 
-use super::{Cycle, CycleError, MAX_SPEED_KMH, MAX_TIME_STEP_S, Phase};
+use super::{
+    Cycle, CycleError, MAX_DURATION_S, MAX_PHASES, MAX_SAMPLES, MAX_SPEED_KMH, MAX_TIME_STEP_S,
+    Phase,
+};
+use crate::spec::show;
 
 impl Cycle {
     /// Parses CSV text; `name` names the cycle and, in errors, the source.
@@ -73,6 +77,7 @@ impl Cycle {
         let mut time_s: Vec<f64> = Vec::new();
         let mut speed_m_s = Vec::new();
         let mut phase_names: Vec<String> = Vec::new();
+        let mut phase_count = 0;
         for record in reader.records() {
             let record = record.map_err(|e| {
                 let line = e.position().map(|p| p.line() as usize);
@@ -97,14 +102,16 @@ impl Cycle {
             if v < 0.0 {
                 return Err(err(
                     line,
-                    format!("negative speed {v}: speeds must be >= 0"),
+                    format!("negative speed {}: speeds must be >= 0", show(v)),
                 ));
             }
             if v > max_speed_in_file_units {
                 return Err(err(
                     line,
                     format!(
-                        "{speed_name} {v} is above the {max_speed_in_file_units} {} a road cycle may ask ({MAX_SPEED_KMH} km/h): check the units",
+                        "{speed_name} {} is above the {} {} a road cycle may ask ({MAX_SPEED_KMH} km/h): check the units",
+                        show(v),
+                        show(max_speed_in_file_units),
                         if to_m_s == 1.0 { "m/s" } else { "km/h" }
                     ),
                 ));
@@ -113,23 +120,49 @@ impl Cycle {
                 if t <= last {
                     return Err(err(
                         line,
-                        format!("time {t} s does not increase (previous sample at {last} s)"),
+                        format!(
+                            "time {} s does not increase (previous sample at {} s)",
+                            show(t),
+                            show(last)
+                        ),
                     ));
                 }
                 if t - last > MAX_TIME_STEP_S {
                     return Err(err(
                         line,
                         format!(
-                            "time {t} s is {} s after the previous sample ({last} s): samples may be at most {MAX_TIME_STEP_S} s apart",
-                            t - last
+                            "time {} s is {} s after the previous sample ({} s): samples may be at most {MAX_TIME_STEP_S} s apart",
+                            show(t),
+                            show(t - last),
+                            show(last)
                         ),
                     ));
                 }
+            }
+            if let Some(limit) = beyond_length_limits(&time_s, t) {
+                return Err(err(line, limit));
             }
             if let Some(pc) = phase_col {
                 let p = record.get(pc).unwrap_or("");
                 if p.is_empty() {
                     return Err(err(line, "missing phase name".into()));
+                }
+                // Sample 1 starts the first phase, and every later change of name another.
+                let starts_phase = match phase_names.len() {
+                    0 => false,
+                    1 => true,
+                    _ => phase_names.last().is_some_and(|q| q != p),
+                };
+                if starts_phase {
+                    phase_count += 1;
+                    if phase_count > MAX_PHASES {
+                        return Err(err(
+                            line,
+                            format!(
+                                "phase `{p}` is phase {phase_count}: a cycle may have at most {MAX_PHASES} phases (each is a line of results in every summary); name fewer, or leave the phase column out for one phase"
+                            ),
+                        ));
+                    }
                 }
                 phase_names.push(p.to_string());
             }
@@ -160,6 +193,27 @@ impl Cycle {
             standard: None,
         })
     }
+}
+
+/// What is wrong with a sample at `t` s after the samples `time_s` as to the cycle's length,
+/// if anything: one sample more than [`MAX_SAMPLES`], or a time more than [`MAX_DURATION_S`]
+/// after the first sample's.
+fn beyond_length_limits(time_s: &[f64], t: f64) -> Option<String> {
+    const DAYS: f64 = MAX_DURATION_S / 86_400.0;
+    if time_s.len() >= MAX_SAMPLES {
+        return Some(format!(
+            "more than {MAX_SAMPLES} samples: a cycle may have at most {MAX_SAMPLES} (a week at 1 Hz is 604801; no procedure drives more); split the trace or sample it more coarsely"
+        ));
+    }
+    let first = *time_s.first()?;
+    (t - first > MAX_DURATION_S).then(|| {
+        format!(
+            "time {} s is {} s after the first sample ({} s): a cycle may last at most {MAX_DURATION_S} s ({DAYS} days of driving, more than any procedure or duty cycle needs); split the trace",
+            show(t),
+            show(t - first),
+            show(first)
+        )
+    })
 }
 
 /// Phases from the samples' phase names: step `i` (samples `i` to `i + 1`) belongs to the phase

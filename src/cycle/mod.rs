@@ -9,7 +9,9 @@
 //! after it). A file without a `phase` column is one phase, `Cycle`.
 //!
 //! Any time step works up to [`MAX_TIME_STEP_S`]; speeds are finite, >= 0 and at most
-//! [`MAX_SPEED_KMH`].
+//! [`MAX_SPEED_KMH`]. A cycle is at most [`MAX_SAMPLES`] samples and [`MAX_DURATION_S`] long,
+//! with at most [`MAX_PHASES`] phases: a file beyond is refused at the line that crosses the
+//! limit, before the rest of it is read.
 
 use std::path::Path;
 
@@ -30,6 +32,21 @@ pub const MAX_TIME_STEP_S: f64 = 60.0;
 /// at 131.3 km/h, motorway cycles near 150 km/h) with room for top-speed runs, and below the
 /// fastest road cars; a higher value is a unit or logging fault.
 pub const MAX_SPEED_KMH: f64 = 400.0;
+
+/// The longest cycle, s: seven days. A procedure drives a cycle of half an hour (the WLTC), a
+/// logged trip is hours, a fleet's duty cycle a day or a week; a longer trace is a logging or
+/// unit fault, and every simulation of it keeps a trace row per step.
+pub const MAX_DURATION_S: f64 = 7.0 * 86_400.0;
+
+/// The most samples of a cycle: a week at 1 Hz (604 801) or a day at 10 Hz (864 001), with room.
+/// A simulation costs about 0.4 kB of memory and of `trace.csv` per step, so a cycle this long
+/// runs in seconds within half a gigabyte.
+pub const MAX_SAMPLES: usize = 1_000_000;
+
+/// The most phases of a cycle. A phase is a stretch with a line of results of its own in every
+/// summary (about 0.6 kB each): the standard cycles have 1 to 4, a day of WLTCs end to end 192.
+/// More is a label of every few samples, not a phase.
+pub const MAX_PHASES: usize = 1000;
 
 /// A named part of a cycle: steps `first_step..end_step`.
 #[derive(Debug, Clone, PartialEq)]

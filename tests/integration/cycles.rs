@@ -270,3 +270,33 @@ fn cycle_files_over_the_limits_are_refused_with_their_line() {
     );
     bad_cycle("time_s,speed_m_s\n0,0\n1,inf\n", 3, "not a finite number");
 }
+
+#[test]
+fn a_cycle_of_the_most_phases_reports_every_one() {
+    // issue 18, item 3.5: a phase per sample took minutes (the summary's TOML was written in
+    // time quadratic in its phases); the most phases a cycle may have run and are reported.
+    let phases = hevsize::cycle::MAX_PHASES;
+    let mut csv = String::from("time_s,speed_kmh,phase\n");
+    for i in 0..=phases {
+        csv.push_str(&format!("{i},{},p{i}\n", 10 + i % 20));
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let cycle = dir.path().join("labelled.csv");
+    fs::write(&cycle, csv).unwrap();
+    let s = crate::run_summary(
+        &[
+            "simulate",
+            "--ems",
+            "ice-only",
+            "--cycle",
+            cycle.to_str().unwrap(),
+        ],
+        &crate::shipped_vehicle("p2_mhev"),
+        &dir.path().join("out"),
+    );
+    let reported = s["phases"].as_array().unwrap();
+    assert_eq!(reported.len(), phases);
+    assert_eq!(reported[phases - 1]["name"].as_str(), Some("p1000"));
+    assert_eq!(num(&reported[phases - 1]["duration_s"]), 1.0);
+    assert!(reported[0]["losses_kwh"]["engine"].as_float().unwrap() > 0.0);
+}

@@ -1,8 +1,10 @@
 //! Bad cycle files: empty, header only, time not increasing, a bad speed or column, an unknown
-//! built-in name, a path that is a directory or missing.
+//! built-in name, a path that is a directory or missing, a cycle beyond the length limits.
 
 use std::fs;
 use std::path::Path;
+
+use hevsize::cycle::{MAX_DURATION_S, MAX_PHASES, MAX_SAMPLES};
 
 use super::{EXIT_INVALID, assert_says, line_of, run_failing};
 
@@ -150,5 +152,63 @@ fn cycle_file_missing() {
         &cycle,
         "no_such_cycle.csv",
         "cannot read the cycle file",
+    );
+}
+
+/// A cycle CSV at 10 km/h of `samples` samples `step_s` apart, the phase named after each sample
+/// where `phases` is true.
+fn steady_cycle(samples: usize, step_s: f64, phases: bool) -> String {
+    let mut csv = String::from(if phases {
+        "time_s,speed_kmh,phase\n"
+    } else {
+        "time_s,speed_kmh\n"
+    });
+    for i in 0..samples {
+        let t = i as f64 * step_s;
+        csv.push_str(&if phases {
+            format!("{t},10,p{i}\n")
+        } else {
+            format!("{t},10\n")
+        });
+    }
+    csv
+}
+
+#[test]
+fn cycle_with_more_phases_than_the_limit() {
+    // Sample 0 starts no phase (an interval belongs to its later sample): samples 1..=1001 are
+    // 1001 phases, refused at the line of sample 1001 (the header is line 1).
+    let csv = steady_cycle(MAX_PHASES + 2, 1.0, true);
+    cycle_case(
+        &csv,
+        Some(MAX_PHASES + 3),
+        &format!(
+            "is phase {}: a cycle may have at most {MAX_PHASES} phases",
+            MAX_PHASES + 1
+        ),
+    );
+}
+
+#[test]
+fn cycle_longer_than_the_limit() {
+    // samples a minute apart: the first beyond seven days is refused at its line
+    let step_s = 60.0;
+    let last_ok = (MAX_DURATION_S / step_s) as usize;
+    let csv = steady_cycle(last_ok + 2, step_s, false);
+    cycle_case(
+        &csv,
+        Some(last_ok + 3),
+        "a cycle may last at most 604800 s (7 days of driving",
+    );
+}
+
+#[test]
+fn cycle_with_more_samples_than_the_limit() {
+    // at 10 Hz, a little more than a day: within the duration limit, beyond the samples' one
+    let csv = steady_cycle(MAX_SAMPLES + 1, 0.1, false);
+    cycle_case(
+        &csv,
+        Some(MAX_SAMPLES + 2),
+        &format!("more than {MAX_SAMPLES} samples: a cycle may have at most {MAX_SAMPLES}"),
     );
 }
