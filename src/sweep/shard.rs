@@ -48,6 +48,9 @@ impl Shard {
         slurm_array_task_id: Option<&str>,
         job_completion_index: Option<&str>,
     ) -> Result<Self, String> {
+        if count == 0 || count > MAX_SHARDS {
+            return Err(format!("--shards {count}: give 1 to {MAX_SHARDS} shards"));
+        }
         let parse = |name: &str, v: &str| {
             v.trim()
                 .parse::<usize>()
@@ -166,6 +169,14 @@ mod tests {
                 .contains("neither is set")
         );
         assert!(Shard::from_environment(3, Some("x"), None).is_err());
+        // a count of 0 is refused before the index is looked at (it underflowed the message's
+        // `count - 1`)
+        for env in [Some("0"), None] {
+            assert_eq!(
+                Shard::from_environment(0, env, None),
+                Err(format!("--shards 0: give 1 to {MAX_SHARDS} shards"))
+            );
+        }
     }
 
     #[test]
