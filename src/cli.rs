@@ -3,6 +3,8 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use hevsize::ems::dp::{BYTES_PER_NODE, MAX_TABLE_BYTES, MIN_SOC_POINTS};
+use hevsize::sizing::dp::{DEFAULT_SOC_POINTS, MAX_SOC_POINTS};
 
 /// Sizing of the electric machine and battery of P2 hybrid electric vehicles.
 ///
@@ -100,7 +102,7 @@ pub struct SimulateArgs {
         long,
         value_name = "VALUE",
         conflicts_with = "tune_cs",
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     pub s: Option<f64>,
     /// Tune s so the cycle ends at its starting SoC within the WLTP balance criterion (ECMS
@@ -110,15 +112,22 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub tune_cs: bool,
     /// Starting SoC, in the battery's SoC window [default: the spec's soc_initial].
-    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    #[arg(long, value_name = "X", allow_hyphen_values = true)]
     pub soc_init: Option<f64>,
     /// Count the steps the powertrain cannot meet instead of stopping at the first (exit 3).
     #[arg(long)]
     pub allow_misses: bool,
-    /// SoC grid points of the DP over the battery's window, 3 to 100001 (--ems dp only)
-    /// [default: 401].
-    #[arg(long, value_name = "N")]
+    // The help names the limits by the constants the check uses (`soc_points_help`).
+    #[arg(long, value_name = "N", allow_hyphen_values = true, help = soc_points_help())]
     pub soc_points: Option<usize>,
+}
+
+/// The help of `--soc-points`, with the limits that `SimulateParams::check` applies.
+fn soc_points_help() -> String {
+    format!(
+        "SoC grid points of the DP over its SoC band, {MIN_SOC_POINTS} to {MAX_SOC_POINTS} (--ems dp only), and the cycle's steps times the points times {BYTES_PER_NODE} bytes at most {} MiB [default: {DEFAULT_SOC_POINTS}]",
+        MAX_TABLE_BYTES >> 20
+    )
 }
 
 #[derive(Debug, Args)]
@@ -143,7 +152,7 @@ pub struct PowerArgs {
         long,
         value_name = "SHARE",
         default_value_t = 0.9,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     pub target_recovery: f64,
     /// Skip the choice: size the battery and validate for an EM of this maximum power (with
@@ -152,7 +161,7 @@ pub struct PowerArgs {
         long,
         value_name = "KW",
         requires = "em_base_speed_rpm",
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     pub em_power_kw: Option<f64>,
     /// Skip the choice: the EM's base speed (with --em-power-kw).
@@ -160,26 +169,26 @@ pub struct PowerArgs {
         long,
         value_name = "RPM",
         requires = "em_power_kw",
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     pub em_base_speed_rpm: Option<f64>,
     /// EM efficiency for the battery currents of eq. 15-16 [default: the EM map's motoring
     /// efficiency at its rated point].
-    #[arg(long, value_name = "ETA", allow_negative_numbers = true)]
+    #[arg(long, value_name = "ETA", allow_hyphen_values = true)]
     pub em_efficiency: Option<f64>,
     /// Maximum-power grid of the recovery map: from this step to --power-max-kw, in steps of it.
     #[arg(
         long,
         value_name = "KW",
         default_value_t = 1.0,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     pub power_step_kw: f64,
     #[arg(
         long,
         value_name = "KW",
         default_value_t = 60.0,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     pub power_max_kw: f64,
     /// Base-speed grid of the recovery map.
@@ -187,21 +196,21 @@ pub struct PowerArgs {
         long,
         value_name = "RPM",
         default_value_t = 500.0,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     pub speed_min_rpm: f64,
     #[arg(
         long,
         value_name = "RPM",
         default_value_t = 6000.0,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     pub speed_max_rpm: f64,
     #[arg(
         long,
         value_name = "RPM",
         default_value_t = 100.0,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     pub speed_step_rpm: f64,
     /// EM powers of the validation sweep, at the chosen base speed (the chosen power is added).
@@ -210,12 +219,12 @@ pub struct PowerArgs {
         value_name = "KW,...",
         value_delimiter = ',',
         default_value = "5,10,15,20,25,30,35,40",
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     pub validate_kw: Vec<f64>,
     /// Peak battery current above which the design is flagged in the summary and on stderr
     /// [default: 500 A for a pack up to 60 V, 600 A above].
-    #[arg(long, value_name = "A", allow_negative_numbers = true)]
+    #[arg(long, value_name = "A", allow_hyphen_values = true)]
     pub max_current_a: Option<f64>,
 }
 
@@ -229,18 +238,18 @@ pub struct CapacityArgs {
         long,
         value_name = "G_KM",
         default_value_t = 48.0,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     pub target_co2: f64,
     /// Tentative capacity E_Tent of eq. 5, kWh [default: the spec's pack energy].
-    #[arg(long, value_name = "KWH", allow_negative_numbers = true)]
+    #[arg(long, value_name = "KWH", allow_hyphen_values = true)]
     pub tentative_kwh: Option<f64>,
     /// The largest capacity the target sizing may choose, kWh.
     #[arg(
         long,
         value_name = "KWH",
         default_value_t = 60.0,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     pub max_kwh: f64,
     /// Capacities of the sweep (Table 4), kWh.
@@ -249,7 +258,7 @@ pub struct CapacityArgs {
         value_name = "KWH,...",
         value_delimiter = ',',
         default_value = "5,10,15,20,25,30,35,40",
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     pub sweep: Vec<f64>,
     /// Utility-factor curves for eq. 1-5: eu-2017 (Regulation (EU) 2017/1151, d_n = 800 km),
@@ -286,7 +295,7 @@ pub struct SweepArgs {
     pub shard: Option<String>,
     /// Run one shard of N, K taken from SLURM_ARRAY_TASK_ID (a Slurm job array, --array=0-(N-1))
     /// or JOB_COMPLETION_INDEX (a Kubernetes Indexed Job).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub shards: Option<usize>,
     /// Out dir: the report [default: hevsize-out/<plan name>/sweep/], or with a shard the
     /// directory that holds part-K-of-N/ [default: hevsize-out/<plan name>/sweep-parts/].

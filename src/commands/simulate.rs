@@ -54,7 +54,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
         allow_misses: args.allow_misses,
         soc_points: args.soc_points,
     };
-    params.check(vehicle)?;
+    params.check(vehicle, cycle)?;
     let simulation = run_simulation(vehicle, cycle, &params)?;
     let fuel = &vehicle.engine.fuel;
     let procedure = "the WLTP charge-sustaining balance criterion of --tune-cs";

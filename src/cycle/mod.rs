@@ -11,7 +11,7 @@
 //! Any time step works up to [`MAX_TIME_STEP_S`]; speeds are finite, >= 0 and at most
 //! [`MAX_SPEED_KMH`]. A cycle is at most [`MAX_SAMPLES`] samples and [`MAX_DURATION_S`] long,
 //! with at most [`MAX_PHASES`] phases: a file beyond is refused at the line that crosses the
-//! limit, before the rest of it is read.
+//! limit, before the rest of it is parsed.
 
 use std::path::Path;
 

@@ -68,6 +68,22 @@ pub const DEFAULT_BAND_WH: f64 = 1000.0;
 /// The fewest SoC grid points (the window's ends and one between).
 pub const MIN_SOC_POINTS: usize = 3;
 
+/// What the backward pass keeps per node (a step at a SoC grid point): its cost-to-go.
+pub const BYTES_PER_NODE: usize = std::mem::size_of::<f64>();
+
+/// The largest cost-to-go table the DP may build, bytes: 256 MiB, 33.5 million nodes (the
+/// WLTC's 1800 steps on 4001 points are 7.2 million). A run takes about 1.5 times the table in
+/// memory and 0.7 to 2.3 us per node over both passes (measured on two cores, idle and busy:
+/// 160 000 steps on 401 points, 64 million nodes, ran 149 s at 0.76 GB), so the limit also
+/// bounds a run to about a minute.
+pub const MAX_TABLE_BYTES: usize = 256 << 20;
+
+/// The bytes of the cost-to-go table of `steps` steps on `soc_points` points (the fine pass;
+/// the coarse pass's quarter of the points comes first and is freed before it).
+pub fn table_bytes(steps: usize, soc_points: usize) -> f64 {
+    steps as f64 * soc_points as f64 * BYTES_PER_NODE as f64
+}
+
 /// How the DP is set up.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DpSettings {

@@ -14,6 +14,11 @@ pub const MAX_LIST_POINTS: usize = 100;
 /// The largest weighted CO2 a target may name, g/km: about three times a large van's.
 pub const MAX_CO2_G_KM: f64 = 1000.0;
 
+/// The smallest weighted CO2 a target may name, g/km: below, the target is an electric
+/// vehicle's, which no capacity of a plug-in hybrid's pack reaches on the WLTP (it is weighted
+/// with the charge-sustaining CO2 by 1 - UF).
+pub const MIN_CO2_G_KM: f64 = 1.0;
+
 /// The most cells of the `power` recovery map (power steps times base-speed steps). The default
 /// grid has 60 x 56 = 3360; eq. 13 costs one pass over the braking points per cell.
 pub const MAX_RECOVERY_MAP_CELLS: f64 = 250_000.0;
@@ -21,21 +26,35 @@ pub const MAX_RECOVERY_MAP_CELLS: f64 = 250_000.0;
 /// An EM's largest maximum power, kW: well above any light-duty traction machine.
 pub const MAX_EM_POWER_KW: f64 = 1000.0;
 
+/// An EM's smallest maximum power, kW: below an e-bike's 0.25 kW hub motor; the EM's map is
+/// scaled to it, and a machine much smaller is no traction machine.
+pub const MIN_EM_POWER_KW: f64 = 0.1;
+
 /// An EM's largest speed, rpm: high-speed traction machines reach about 20 000 rpm.
 pub const MAX_EM_SPEED_RPM: f64 = 30_000.0;
+
+/// An EM's lowest base speed, rpm: a direct-drive hub motor's is a few hundred rpm, a P2
+/// machine's (on the engine shaft) above 1000; the EM's map is stretched to it.
+pub const MIN_EM_SPEED_RPM: f64 = 100.0;
+
+/// The finest base-speed step of the recovery map, rpm.
+pub const MIN_SPEED_STEP_RPM: f64 = 1.0;
+
+/// The lowest EM efficiency of eq. 15-16: a traction machine's at its rated point is 0.85 to
+/// 0.97; below a half it would be a heater.
+pub const MIN_EM_EFFICIENCY: f64 = 0.5;
+
+/// The smallest share of the braking energy a target may ask: below, the grid's smallest EM
+/// meets any target.
+pub const MIN_TARGET_RECOVERY: f64 = 0.01;
+
+/// The range of the battery current flagged as implausible, A: from 1 A (below, every design is
+/// flagged) to 10 000 A (above every traction pack).
+pub const CURRENT_RANGE_A: (f64, f64) = (1.0, 10_000.0);
 
 /// The refusal of a flag's value.
 pub fn refuse(flag: &str, v: f64, valid: &str) -> ParamError {
     ParamError(format!("--{flag} {}: must be {valid}", show(v)))
-}
-
-/// `v` must lie in `(0, max]`, in `unit`.
-pub fn positive_up_to(flag: &str, v: f64, max: f64, unit: &str) -> Result<(), ParamError> {
-    if v.is_finite() && v > 0.0 && v <= max {
-        Ok(())
-    } else {
-        Err(refuse(flag, v, &format!("in (0, {}] {unit}", show(max))))
-    }
 }
 
 /// `v` must lie in `[min, max]`, in `unit`.
@@ -98,9 +117,10 @@ mod tests {
 
     #[test]
     fn ranges_refuse_their_edges_and_non_finite_values() {
-        assert!(positive_up_to("x", 0.0, 10.0, "kW").is_err());
-        assert!(positive_up_to("x", 10.0, 10.0, "kW").is_ok());
-        assert!(positive_up_to("x", f64::INFINITY, 10.0, "kW").is_err());
+        assert!(between("x", 0.0, MIN_EM_POWER_KW, 10.0, "kW").is_err());
+        assert!(between("x", 10.0, MIN_EM_POWER_KW, 10.0, "kW").is_ok());
+        assert!(between("x", f64::INFINITY, MIN_EM_POWER_KW, 10.0, "kW").is_err());
+        assert!(between("x", 1e-308, MIN_EM_POWER_KW, 10.0, "kW").is_err());
         assert!(between("x", 0.4, 0.5, 500.0, "kWh").is_err());
         let Err(ParamError(m)) = between("max-kwh", 0.4, 0.5, 500.0, "kWh") else {
             panic!("refused");

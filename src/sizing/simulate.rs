@@ -9,9 +9,10 @@ use super::checks::{ParamError, between};
 use super::dp::{self, DEFAULT_SOC_POINTS, DpReport, DpRun, DpRunError, MAX_SOC_POINTS};
 use crate::cycle::Cycle;
 use crate::demand::Demand;
-use crate::ems::dp::MIN_SOC_POINTS;
+use crate::ems::dp::{BYTES_PER_NODE, MAX_TABLE_BYTES, MIN_SOC_POINTS, table_bytes};
 use crate::ems::equivalence::SPolicy;
 use crate::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
+use crate::spec::show;
 use crate::vehicle::Vehicle;
 use crate::wltp::charge_sustaining::{CsCheck, TuneError, balance_fraction, tune_s};
 use crate::wltp::tuner::sustaining_policy;
@@ -39,9 +40,27 @@ pub struct SimulateParams {
     pub soc_points: Option<usize>,
 }
 
+/// The DP's cost-to-go table of `steps` steps on `soc_points` points within
+/// [`MAX_TABLE_BYTES`], refused before anything is allocated.
+fn dp_fits(steps: usize, soc_points: usize) -> Result<(), ParamError> {
+    let bytes = table_bytes(steps, soc_points);
+    if bytes <= MAX_TABLE_BYTES as f64 {
+        return Ok(());
+    }
+    let nodes = MAX_TABLE_BYTES / BYTES_PER_NODE;
+    let mib = |b: f64| b / f64::from(1u32 << 20);
+    Err(ParamError(format!(
+        "--ems dp on a cycle of {steps} steps with --soc-points {soc_points} needs a cost-to-go table of {:.0} MiB ({steps} steps x {soc_points} points x {BYTES_PER_NODE} bytes), above the {:.0} MiB limit of the DP: give at most --soc-points {} on this cycle, or a cycle of at most {} steps at {soc_points} points",
+        mib(bytes),
+        mib(MAX_TABLE_BYTES as f64),
+        nodes / steps.max(1),
+        nodes / soc_points,
+    )))
+}
+
 impl SimulateParams {
     /// The options that apply to the manager, the SoC in the battery's window, `s` in range.
-    pub fn check(&self, vehicle: &Vehicle) -> Result<(), ParamError> {
+    pub fn check(&self, vehicle: &Vehicle, cycle: &Cycle) -> Result<(), ParamError> {
         let battery = &vehicle.drive.battery;
         if self.ice_only && (self.s.is_some() || self.tune_cs || self.soc_init.is_some()) {
             return Err(ParamError(
@@ -59,11 +78,16 @@ impl SimulateParams {
         let soc_points = self.soc_points.unwrap_or(DEFAULT_SOC_POINTS) as f64;
         let (min, max) = (MIN_SOC_POINTS as f64, MAX_SOC_POINTS as f64);
         between("soc-points", soc_points, min, max, "(SoC grid points)")?;
+        if self.dp {
+            dp_fits(cycle.steps(), soc_points as usize)?;
+        }
         let soc = self.soc_init.unwrap_or(vehicle.drive.soc_initial);
         if !(soc >= battery.soc_min && soc <= battery.soc_max) {
             return Err(ParamError(format!(
-                "--soc-init {soc} is outside the battery's SoC window [{}, {}]",
-                battery.soc_min, battery.soc_max
+                "--soc-init {} is outside the battery's SoC window [{}, {}]",
+                show(soc),
+                show(battery.soc_min),
+                show(battery.soc_max)
             )));
         }
         if let Some(s) = self.s {

@@ -1,7 +1,7 @@
-//! Flag ranges and the bounds on a command's work (issue 8, items 5, 9 and 11): every number is
-//! checked before any work starts, negative numbers reach the range check, huge values print
-//! in scientific notation, a grid or list too large is refused with its count, and a failed
-//! sweep point names its capacity.
+//! Flag ranges and the bounds on a command's work (issue 8, items 5, 9 and 11; issue 18, items
+//! 3.9 and 3.10): every number is checked before any work starts, negative numbers reach the
+//! range check, huge values print in scientific notation, a grid or list too large is refused
+//! with its count, a DP table too large is refused, and a failed sweep point names its capacity.
 
 use std::path::Path;
 
@@ -65,7 +65,7 @@ fn negative_numbers_reach_the_range_check() {
     let e = refused("capacity", "p2_phev", &["--sweep", "-5"], 2);
     says(&e, "--sweep -5: must be in [0.5, 500] kWh");
     let e = refused("power", "p2_mhev", &["--power-max-kw", "-60"], 2);
-    says(&e, "--power-max-kw -60: must be in (0, 1000] kW");
+    says(&e, "--power-max-kw -60: must be in [0.1, 1000] kW");
     let e = refused("simulate", "p2_mhev", &["--soc-init", "-0.5"], 2);
     says(&e, "--soc-init -0.5 is outside");
 }
@@ -73,7 +73,7 @@ fn negative_numbers_reach_the_range_check() {
 #[test]
 fn huge_values_print_in_scientific_notation() {
     let e = refused("capacity", "p2_phev", &["--target-co2", "1e308"], 2);
-    says(&e, "--target-co2 1e308: must be in (0, 1000] g/km");
+    says(&e, "--target-co2 1e308: must be in [1, 1000] g/km");
     assert!(!e.contains("00000000000"), "{e}");
     let e = refused(
         "power",
@@ -81,7 +81,7 @@ fn huge_values_print_in_scientific_notation() {
         &["--em-power-kw", "1e300", "--em-base-speed-rpm", "1500"],
         2,
     );
-    says(&e, "--em-power-kw 1e300: must be in (0, 1000] kW");
+    says(&e, "--em-power-kw 1e300: must be in [0.1, 1000] kW");
 }
 
 #[test]
@@ -94,13 +94,18 @@ fn non_finite_values_are_refused() {
 
 #[test]
 fn a_recovery_map_past_its_cap_is_refused_with_its_count() {
-    // Today's main: past 10 minutes and 7 GB.
-    let e = refused("power", "p2_mhev", &["--power-step-kw", "1e-6"], 2);
-    // 6e7 power steps times 56 speeds
-    says(&e, "has 3.36e9 cells, at most 250000 are allowed");
-    let e = refused("power", "p2_mhev", &["--speed-step-rpm", "0.001"], 2);
-    // 60 powers times 5 500 001 speeds
-    says(&e, "has 3.3000006e8 cells, at most 250000 are allowed");
+    // Today's main: past 10 minutes and 7 GB (with a 1e-6 kW step, now below the finest step).
+    let e = refused(
+        "power",
+        "p2_mhev",
+        &["--power-step-kw", "0.125", "--power-max-kw", "1000"],
+        2,
+    );
+    // 8000 power steps times 56 speeds
+    says(&e, "has 448000 cells, at most 250000 are allowed");
+    let e = refused("power", "p2_mhev", &["--speed-step-rpm", "1"], 2);
+    // 60 powers times 5501 speeds
+    says(&e, "has 330060 cells, at most 250000 are allowed");
 }
 
 #[test]
@@ -108,12 +113,12 @@ fn a_grid_step_above_its_range_is_refused() {
     let e = refused("power", "p2_mhev", &["--power-step-kw", "80"], 2);
     says(
         &e,
-        "--power-step-kw 80: must be in (0, 60] kW (up to --power-max-kw)",
+        "--power-step-kw 80: must be in [0.1, 60] kW (up to --power-max-kw)",
     );
     let e = refused("power", "p2_mhev", &["--speed-min-rpm", "7000"], 2);
     says(
         &e,
-        "--speed-min-rpm 7000: must be in (0, 6000] rpm (up to --speed-max-rpm)",
+        "--speed-min-rpm 7000: must be in [100, 6000] rpm (up to --speed-max-rpm)",
     );
 }
 
@@ -134,5 +139,227 @@ fn a_failed_sweep_point_names_its_capacity() {
     says(
         &e,
         "the CD+CS test with a 500 kWh battery: trace miss at t = ",
+    );
+}
+
+#[test]
+fn a_dp_table_past_its_limit_is_refused_up_front() {
+    // issue 18, item 3.10: on a million-step cycle the DP passed 400 s at 4.56 GB. One step more
+    // than the limit allows at the default grid is refused before the DP starts.
+    use hevsize::ems::dp::{BYTES_PER_NODE, MAX_TABLE_BYTES};
+    use hevsize::sizing::dp::DEFAULT_SOC_POINTS;
+    let steps = MAX_TABLE_BYTES / (BYTES_PER_NODE * DEFAULT_SOC_POINTS) + 1;
+    let mut csv = String::from("time_s,speed_kmh\n");
+    for i in 0..=steps {
+        csv.push_str(&format!("{i},{}\n", 10 + i % 30));
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let cycle = dir.path().join("long.csv");
+    std::fs::write(&cycle, csv).unwrap();
+    let cycle = cycle.to_str().unwrap();
+    let e = refused("simulate", "p2_mhev", &["--ems", "dp", "--cycle", cycle], 2);
+    says(
+        &e,
+        &format!(
+            "--ems dp on a cycle of {steps} steps with --soc-points {DEFAULT_SOC_POINTS} needs a cost-to-go table of 256 MiB"
+        ),
+    );
+    says(
+        &e,
+        "above the 256 MiB limit of the DP: give at most --soc-points 400 on this cycle, or a cycle of at most",
+    );
+    // fewer points fit
+    let e = refused(
+        "simulate",
+        "p2_mhev",
+        &["--ems", "dp", "--cycle", cycle, "--soc-points", "4001"],
+        2,
+    );
+    says(
+        &e,
+        "with --soc-points 4001 needs a cost-to-go table of 2554 MiB",
+    );
+}
+
+/// Every numeric flag of every command, as (flag, the command line it is given on, whether
+/// zero and tiny values are in its range).
+const NUMERIC_FLAGS: [(&str, &[&str], bool); 19] = [
+    (
+        "s",
+        &["simulate", "--vehicle", "vehicles/p2_mhev.toml"],
+        true,
+    ),
+    (
+        "soc-init",
+        &["simulate", "--vehicle", "vehicles/p2_mhev.toml"],
+        false,
+    ),
+    (
+        "soc-points",
+        &[
+            "simulate",
+            "--vehicle",
+            "vehicles/p2_mhev.toml",
+            "--ems",
+            "dp",
+        ],
+        false,
+    ),
+    (
+        "target-recovery",
+        &["power", "--vehicle", "vehicles/p2_mhev.toml"],
+        false,
+    ),
+    (
+        "em-power-kw",
+        &[
+            "power",
+            "--vehicle",
+            "vehicles/p2_mhev.toml",
+            "--em-base-speed-rpm",
+            "3000",
+        ],
+        false,
+    ),
+    (
+        "em-base-speed-rpm",
+        &[
+            "power",
+            "--vehicle",
+            "vehicles/p2_mhev.toml",
+            "--em-power-kw",
+            "10",
+        ],
+        false,
+    ),
+    (
+        "em-efficiency",
+        &["power", "--vehicle", "vehicles/p2_mhev.toml"],
+        false,
+    ),
+    (
+        "power-step-kw",
+        &["power", "--vehicle", "vehicles/p2_mhev.toml"],
+        false,
+    ),
+    (
+        "power-max-kw",
+        &["power", "--vehicle", "vehicles/p2_mhev.toml"],
+        false,
+    ),
+    (
+        "speed-min-rpm",
+        &["power", "--vehicle", "vehicles/p2_mhev.toml"],
+        false,
+    ),
+    (
+        "speed-max-rpm",
+        &["power", "--vehicle", "vehicles/p2_mhev.toml"],
+        false,
+    ),
+    (
+        "speed-step-rpm",
+        &["power", "--vehicle", "vehicles/p2_mhev.toml"],
+        false,
+    ),
+    (
+        "validate-kw",
+        &["power", "--vehicle", "vehicles/p2_mhev.toml"],
+        false,
+    ),
+    (
+        "max-current-a",
+        &["power", "--vehicle", "vehicles/p2_mhev.toml"],
+        false,
+    ),
+    (
+        "target-co2",
+        &["capacity", "--vehicle", "vehicles/p2_phev.toml"],
+        false,
+    ),
+    (
+        "tentative-kwh",
+        &["capacity", "--vehicle", "vehicles/p2_phev.toml"],
+        false,
+    ),
+    (
+        "max-kwh",
+        &["capacity", "--vehicle", "vehicles/p2_phev.toml"],
+        false,
+    ),
+    (
+        "sweep",
+        &["capacity", "--vehicle", "vehicles/p2_phev.toml"],
+        false,
+    ),
+    ("shards", &["sweep", "--plan", "plans/table4.toml"], false),
+];
+
+#[test]
+fn every_numeric_flag_refuses_what_no_machine_has_naming_itself() {
+    // issue 18, item 3.9: `--em-base-speed-rpm 1e-308` and `--em-power-kw 1e-308` ran and ended
+    // in "efficiency NaN", exit 3; `-inf` was "unexpected argument '-i'", naming no flag.
+    let values = ["1e-308", "1e-300", "1e308", "inf", "-inf", "nan", "-1", "0"];
+    let mut cases = 0;
+    for (flag, command, small_is_valid) in NUMERIC_FLAGS {
+        for value in values {
+            if small_is_valid && matches!(value, "1e-308" | "1e-300" | "0") {
+                continue;
+            }
+            let dir = tempfile::tempdir().unwrap();
+            let out = dir.path().join("out");
+            let output = Command::cargo_bin("hevsize")
+                .unwrap()
+                .current_dir(super::repo_root())
+                .args(command)
+                .arg(format!("--{flag}"))
+                .arg(value)
+                .arg("--out")
+                .arg(&out)
+                .arg("--quiet")
+                .output()
+                .unwrap();
+            let stderr = String::from_utf8_lossy(&output.stderr);
+            assert_eq!(output.status.code(), Some(2), "--{flag} {value}:\n{stderr}");
+            assert!(
+                stderr.contains(&format!("--{flag}")),
+                "--{flag} {value}:\n{stderr}"
+            );
+            assert!(
+                !stderr.contains("00000000000"),
+                "--{flag} {value}:\n{stderr}"
+            );
+            assert!(!out.exists(), "--{flag} {value} wrote {out:?}");
+            cases += 1;
+        }
+    }
+    assert_eq!(cases, 18 * values.len() + 5);
+}
+
+#[test]
+fn soc_points_help_and_check_agree() {
+    // issue 18, item 3.9: the help said "3 to 100001", the check refused above 4001.
+    use hevsize::ems::dp::MIN_SOC_POINTS;
+    use hevsize::sizing::dp::MAX_SOC_POINTS;
+    let help = Command::cargo_bin("hevsize")
+        .unwrap()
+        .args(["simulate", "--help"])
+        .output()
+        .unwrap();
+    let help = String::from_utf8_lossy(&help.stdout);
+    says(
+        &help,
+        &format!("{MIN_SOC_POINTS} to {MAX_SOC_POINTS} (--ems dp only)"),
+    );
+    let above = (MAX_SOC_POINTS + 1).to_string();
+    let e = refused(
+        "simulate",
+        "p2_mhev",
+        &["--ems", "dp", "--soc-points", &above],
+        2,
+    );
+    says(
+        &e,
+        &format!("--soc-points {above}: must be in [{MIN_SOC_POINTS}, {MAX_SOC_POINTS}]"),
     );
 }

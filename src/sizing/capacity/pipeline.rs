@@ -13,7 +13,7 @@ use crate::cycle::Cycle;
 use crate::powertrain::RPM_TO_RAD_S;
 use crate::powertrain::motor::Motor;
 use crate::sim::TraceMiss;
-use crate::sizing::checks::{MAX_CO2_G_KM, ParamError, between, list_between, positive_up_to};
+use crate::sizing::checks::{MAX_CO2_G_KM, MIN_CO2_G_KM, ParamError, between, list_between};
 use crate::sizing::ev_performance::{EvPerformance, TractionPoint, ev_performance, traction_curve};
 use crate::sizing::ice_only::ice_only_run;
 use crate::sizing::pack::{PackDesign, design_pack};
@@ -39,7 +39,8 @@ impl CapacityParams {
     /// Every number in its range, each curve named once (`curve_names` are the names given,
     /// before they resolve to `utility_factors`).
     pub fn check(&self, curve_names: &[String]) -> Result<(), ParamError> {
-        positive_up_to("target-co2", self.target_co2_g_km, MAX_CO2_G_KM, "g/km")?;
+        let co2 = self.target_co2_g_km;
+        between("target-co2", co2, MIN_CO2_G_KM, MAX_CO2_G_KM, "g/km")?;
         let max = self.max_kwh;
         between("max-kwh", max, MIN_CAPACITY_KWH, MAX_CAPACITY_KWH, "kWh")?;
         if let Some(e) = self.tentative_kwh {

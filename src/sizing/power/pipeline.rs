@@ -14,8 +14,9 @@ use crate::cycle::Cycle;
 use crate::powertrain::RPM_TO_RAD_S;
 use crate::sim::TraceMiss;
 use crate::sizing::checks::{
-    MAX_EM_POWER_KW, MAX_EM_SPEED_RPM, MAX_RECOVERY_MAP_CELLS, ParamError, grid, grid_len,
-    list_between, positive_up_to, refuse,
+    CURRENT_RANGE_A, MAX_EM_POWER_KW, MAX_EM_SPEED_RPM, MAX_RECOVERY_MAP_CELLS, MIN_EM_EFFICIENCY,
+    MIN_EM_POWER_KW, MIN_EM_SPEED_RPM, MIN_SPEED_STEP_RPM, MIN_TARGET_RECOVERY, ParamError,
+    between, grid, grid_len, list_between,
 };
 use crate::sizing::ice_only::ice_only_run;
 use crate::sizing::pack::PackDesign;
@@ -52,29 +53,47 @@ impl PowerParams {
     /// Every number in its range and the recovery map within [`MAX_RECOVERY_MAP_CELLS`].
     pub fn check(&self) -> Result<(), ParamError> {
         let a = self;
-        if !(a.target_recovery > 0.0 && a.target_recovery <= 1.0) {
-            return Err(refuse(
-                "target-recovery",
-                a.target_recovery,
-                "a share in (0, 1] (a recovery above 100 % does not exist)",
-            ));
-        }
+        let share = "(a share of the braking energy: a recovery above 100 % does not exist)";
+        between(
+            "target-recovery",
+            a.target_recovery,
+            MIN_TARGET_RECOVERY,
+            1.0,
+            share,
+        )?;
+        let (kw, rpm) = (
+            (MIN_EM_POWER_KW, MAX_EM_POWER_KW),
+            (MIN_EM_SPEED_RPM, MAX_EM_SPEED_RPM),
+        );
         if let Some(p) = a.em_power_kw {
-            positive_up_to("em-power-kw", p, MAX_EM_POWER_KW, "kW")?;
+            between("em-power-kw", p, kw.0, kw.1, "kW")?;
         }
         if let Some(w) = a.em_base_speed_rpm {
-            positive_up_to("em-base-speed-rpm", w, MAX_EM_SPEED_RPM, "rpm")?;
+            between("em-base-speed-rpm", w, rpm.0, rpm.1, "rpm")?;
         }
-        if let Some(e) = a.em_efficiency.filter(|e| !(*e > 0.0 && *e <= 1.0)) {
-            return Err(refuse("em-efficiency", e, "in (0, 1]"));
+        if let Some(e) = a.em_efficiency {
+            between("em-efficiency", e, MIN_EM_EFFICIENCY, 1.0, "(a fraction)")?;
         }
-        positive_up_to("power-max-kw", a.power_max_kw, MAX_EM_POWER_KW, "kW")?;
+        between("power-max-kw", a.power_max_kw, kw.0, kw.1, "kW")?;
         let up_to_max = "kW (up to --power-max-kw)";
-        positive_up_to("power-step-kw", a.power_step_kw, a.power_max_kw, up_to_max)?;
-        positive_up_to("speed-max-rpm", a.speed_max_rpm, MAX_EM_SPEED_RPM, "rpm")?;
+        between(
+            "power-step-kw",
+            a.power_step_kw,
+            kw.0,
+            a.power_max_kw,
+            up_to_max,
+        )?;
+        between("speed-max-rpm", a.speed_max_rpm, rpm.0, rpm.1, "rpm")?;
         let up_to_max = "rpm (up to --speed-max-rpm)";
-        positive_up_to("speed-min-rpm", a.speed_min_rpm, a.speed_max_rpm, up_to_max)?;
-        positive_up_to("speed-step-rpm", a.speed_step_rpm, MAX_EM_SPEED_RPM, "rpm")?;
+        between(
+            "speed-min-rpm",
+            a.speed_min_rpm,
+            rpm.0,
+            a.speed_max_rpm,
+            up_to_max,
+        )?;
+        let step = a.speed_step_rpm;
+        between("speed-step-rpm", step, MIN_SPEED_STEP_RPM, rpm.1, "rpm")?;
         let cells = grid_len(a.power_step_kw, a.power_max_kw, a.power_step_kw)
             * grid_len(a.speed_min_rpm, a.speed_max_rpm, a.speed_step_rpm);
         if cells > MAX_RECOVERY_MAP_CELLS {
@@ -90,16 +109,15 @@ impl PowerParams {
             )));
         }
         if let Some(i) = a.max_current_a {
-            positive_up_to("max-current-a", i, 10_000.0, "A")?;
+            between(
+                "max-current-a",
+                i,
+                CURRENT_RANGE_A.0,
+                CURRENT_RANGE_A.1,
+                "A",
+            )?;
         }
-        let validate = &a.validate_kw;
-        list_between(
-            "validate-kw",
-            validate,
-            f64::MIN_POSITIVE,
-            MAX_EM_POWER_KW,
-            "kW",
-        )
+        list_between("validate-kw", &a.validate_kw, kw.0, kw.1, "kW")
     }
 }
 

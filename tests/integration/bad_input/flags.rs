@@ -113,5 +113,5 @@ fn negative_co2_target() {
         ],
     );
     assert_eq!(failed.code, EXIT_INVALID, "{}", failed.stderr);
-    assert_says(&failed.stderr, "--target-co2 -5: must be in (0, 1000] g/km");
+    assert_says(&failed.stderr, "--target-co2 -5: must be in [1, 1000] g/km");
 }

@@ -150,7 +150,7 @@ fn recovery_target_above_100_percent() {
     assert_eq!(failed.code, EXIT_INVALID, "{}", failed.stderr);
     assert_says(
         &failed.stderr,
-        "--target-recovery 1.5: must be a share in (0, 1]",
+        "--target-recovery 1.5: must be in [0.01, 1] (a share of the braking energy",
     );
 }
 
