@@ -318,11 +318,14 @@ pub fn text(
         e.gradeability_30_kmh_percent,
         e.gradeability_60_kmh_percent
     ));
+    let estimate = match report.estimate.capacity_target_kwh {
+        Some(e) => format!("estimate {e:.2} kWh"),
+        None => "no eq. 4-5 estimate (the curve is flat there)".into(),
+    };
     lines.push(format!(
-        "  target {:.1} g/km under {}: estimate {:.2} kWh from {:.1} kWh, verified {:.2} kWh in {} runs -> {:.1} g/km",
+        "  target {:.1} g/km under {}: {estimate} from {:.1} kWh, verified {:.2} kWh in {} runs -> {:.1} g/km",
         report.input.target_co2_g_km,
         report.utility_factor.name,
-        report.estimate.capacity_target_kwh,
         report.input.tentative_kwh,
         report.battery.capacity_kwh,
         report.iterations.len(),
@@ -382,7 +385,8 @@ pub fn text(
                     "    {:<14} not sized{}: {}; sweep CO2_w {}",
                     c.utility_factor,
                     c.estimate
-                        .map(|e| format!(" (eq. 4-5 estimate {:.1} kWh)", e.capacity_target_kwh))
+                        .and_then(|e| e.capacity_target_kwh)
+                        .map(|e| format!(" (eq. 4-5 estimate {e:.1} kWh)"))
                         .unwrap_or_default(),
                     c.not_sized.as_deref().unwrap_or(""),
                     list(&c.sweep_co2_weighted_g_km)

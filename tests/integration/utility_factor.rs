@@ -284,3 +284,52 @@ fn bad_curves_are_refused_with_file_line_and_field() {
         "`eu-2017` is given twice",
     );
 }
+
+#[test]
+fn a_flat_curve_sizes_the_fewest_strings_that_meet_the_target() {
+    // issue 18, item 3.7: a curve flat at 0.8 after 20 km, a curve at 1, and d_n = 1e-308 made
+    // `capacity` exit 3 "did not settle" (eq. 5 inverts the curve), although packs met 48 g/km.
+    // Each is sized now by bisection on the verified CO2: its pack meets the target and the
+    // pack of one string fewer, run too, does not (or it is one string).
+    let dir = tempfile::tempdir().unwrap();
+    let curves = [
+        (
+            "flat.csv",
+            "distance_km,utility_factor\n5,0.3\n10,0.55\n20,0.8\n100,0.8\n",
+            7,
+        ),
+        ("one.csv", "distance_km,utility_factor\n10,1\n20,1\n", 3),
+        (
+            "tiny_dn.toml",
+            "norm_distance_km = 1e-308\n\
+             coefficients = [26.25, -38.94, -631.05, 5964.83, -25095, 60380.2, -87517, 75513.8, -35749, 7154.94]\n",
+            1,
+        ),
+    ];
+    for (name, text, strings) in curves {
+        let curve = dir.path().join(name);
+        fs::write(&curve, text).unwrap();
+        let s = capacity(
+            &dir.path().join(format!("out-{name}")),
+            &["--utility-factor", curve.to_str().unwrap(), "--sweep", "10"],
+        );
+        let co2 = num(&s["wltp"]["co2_weighted_g_km"]);
+        assert!(co2 <= 48.0, "{name}: {co2} g/km");
+        assert_eq!(
+            num(&s["pack"]["cells_in_parallel"]),
+            strings as f64,
+            "{name}"
+        );
+        let pack_kwh = num(&s["pack"]["energy_kwh"]);
+        if strings > 1 {
+            let fewer_kwh = pack_kwh * (strings - 1) as f64 / strings as f64;
+            let fewer = s["iterations"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|i| (num(&i["capacity_kwh"]) - fewer_kwh).abs() < 1e-3)
+                .unwrap_or_else(|| panic!("{name}: no run of {fewer_kwh} kWh"));
+            assert!(num(&fewer["co2_weighted_g_km"]) > 48.0, "{name}: {fewer:?}");
+        }
+    }
+}

@@ -1,6 +1,13 @@
 //! The capacity for a CO2 target (paper eq. 4 and 5): the one-shot estimate from a tentative
 //! capacity's test, the verification runs repeating eq. 5 until within 1 g/km, and the pack of
 //! whole strings that meets the target.
+//!
+//! Eq. 4-5 invert the utility-factor curve, which a flat curve (a measured table that stays at
+//! 0.8, a curve at 1, a tiny d_n) cannot do: where eq. 5 gives no capacity (eq. 4 undefined at a
+//! result of 0 g/km, or the curve flat at phi_Tar), proposes a capacity already run, or has not
+//! settled in [`MAX_ITERATIONS`] runs, the search brackets the target between whole-string
+//! packs by their verified CO2 (the CD+CS test run at each) and bisects on the count of strings.
+//! Where eq. 5 settles, nothing else runs.
 
 use serde::Serialize;
 
@@ -10,16 +17,20 @@ use crate::wltp::cd_cs::CdCsTest;
 use crate::wltp::ovc::{target_capacity_kwh, target_utility_factor};
 use crate::wltp::utility_factor::UtilityFactor;
 
-/// The one-shot estimate of eq. 4 and 5 from a tentative capacity's result.
+/// The one-shot estimate of eq. 4 and 5 from a tentative capacity's result; the targets are
+/// `None` where eq. 4-5 give no capacity (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Estimate {
     pub capacity_tentative_kwh: f64,
     pub co2_result_g_km: f64,
     pub utility_factor_result: f64,
     pub r_cda_result_km: f64,
-    pub utility_factor_target: f64,
-    pub r_cda_target_km: f64,
-    pub capacity_target_kwh: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub utility_factor_target: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub r_cda_target_km: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub capacity_target_kwh: Option<f64>,
 }
 
 /// One verification run.
@@ -68,26 +79,33 @@ pub enum TargetError {
         r_cda_km: f64,
         co2_weighted_g_km: f64,
     },
-    #[error(
-        "the capacity for {target_g_km} g/km did not settle within 1 g/km in {iterations} iterations (last {last_kwh:.2} kWh at {last_g_km:.2} g/km)"
-    )]
-    NoConvergence {
-        target_g_km: f64,
-        iterations: usize,
-        last_kwh: f64,
-        last_g_km: f64,
-    },
 }
 
-/// Eq. 4 then the inverse of the curve `uf` then eq. 5: `(phi_Tar, R_CDA,Tar, E_Tar)` for a
-/// result, with E_Tar kept within `[MIN_CAPACITY_KWH, max_kwh]`.
+/// Eq. 4-5's targets for a result: phi_Tar, R_CDA,Tar and E_Tar.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Targets {
+    utility_factor: f64,
+    r_cda_km: f64,
+    capacity_kwh: f64,
+}
+
+/// Whether the curve `uf` rises just after `r_km`, so that `r_km` is the only distance of its
+/// value: a curve flat there (a table's plateau, a curve at 1) has no unique inverse.
+fn rises_after(uf: &UtilityFactor, r_km: f64) -> bool {
+    let step_km = 1e-6 * r_km.max(1.0);
+    uf.value(r_km + step_km) > uf.value(r_km)
+}
+
+/// Eq. 4 then the inverse of the curve `uf` then eq. 5 for a result, with E_Tar kept within
+/// `[MIN_CAPACITY_KWH, max_kwh]`; `None` where they give no capacity: eq. 4 undefined (a
+/// result of 0 g/km, or at the curve's top) or the curve flat at phi_Tar.
 fn next_capacity(
     uf: &UtilityFactor,
     capacity_kwh: f64,
     row: &CapacityRow,
     target_g_km: f64,
     max_kwh: f64,
-) -> Result<(f64, f64, f64), TargetError> {
+) -> Result<Option<Targets>, TargetError> {
     if row.r_cda_km <= 0.0 {
         return Err(TargetError::NoDepletion {
             capacity_kwh,
@@ -97,6 +115,9 @@ fn next_capacity(
     }
     let phi_tar =
         target_utility_factor(row.utility_factor_r_cda, row.co2_weighted_g_km, target_g_km);
+    if !phi_tar.is_finite() {
+        return Ok(None);
+    }
     if phi_tar <= 0.0 {
         return Err(TargetError::AboveChargeSustaining {
             target_g_km,
@@ -106,11 +127,22 @@ fn next_capacity(
     }
     // Beyond the UF curve's end (d_n): the largest capacity, checked by the caller.
     let Some(r_tar) = uf.distance_for_km(phi_tar) else {
-        return Ok((phi_tar, uf.max_distance_km(), max_kwh));
+        return Ok(Some(Targets {
+            utility_factor: phi_tar,
+            r_cda_km: uf.max_distance_km(),
+            capacity_kwh: max_kwh,
+        }));
     };
+    if !rises_after(uf, r_tar) {
+        return Ok(None);
+    }
     let e_tar =
         target_capacity_kwh(r_tar, row.r_cda_km, capacity_kwh).clamp(MIN_CAPACITY_KWH, max_kwh);
-    Ok((phi_tar, r_tar, e_tar))
+    Ok(Some(Targets {
+        utility_factor: phi_tar,
+        r_cda_km: r_tar,
+        capacity_kwh: e_tar,
+    }))
 }
 
 /// The smallest capacity the target sizing tries (and the sweep takes), kWh.
@@ -119,6 +151,7 @@ pub const MIN_CAPACITY_KWH: f64 = 0.5;
 /// The largest capacity the pipeline takes, kWh: a plug-in pack of five tonnes or so.
 pub const MAX_CAPACITY_KWH: f64 = 500.0;
 
+/// The most runs of eq. 5 before the search bisects instead.
 const MAX_ITERATIONS: usize = 12;
 
 /// The one-shot estimate of eq. 4 and 5 under the curve `uf` from the test of
@@ -131,15 +164,15 @@ pub fn estimate(
     max_kwh: f64,
 ) -> Result<(Estimate, CapacityRow), TargetError> {
     let first = tests.row(tentative_kwh, uf)?;
-    let (phi_tar, r_tar, e_tar) = next_capacity(uf, tentative_kwh, &first, target_g_km, max_kwh)?;
+    let targets = next_capacity(uf, tentative_kwh, &first, target_g_km, max_kwh)?;
     let estimate = Estimate {
         capacity_tentative_kwh: tentative_kwh,
         co2_result_g_km: first.co2_weighted_g_km,
         utility_factor_result: first.utility_factor_r_cda,
         r_cda_result_km: first.r_cda_km,
-        utility_factor_target: phi_tar,
-        r_cda_target_km: r_tar,
-        capacity_target_kwh: e_tar,
+        utility_factor_target: targets.map(|t| t.utility_factor),
+        r_cda_target_km: targets.map(|t| t.r_cda_km),
+        capacity_target_kwh: targets.map(|t| t.capacity_kwh),
     };
     Ok((estimate, first))
 }
@@ -154,18 +187,6 @@ pub fn size_for_target(
     max_kwh: f64,
 ) -> Result<TargetSizing, TargetError> {
     let (estimate, first) = estimate(tests, uf, tentative_kwh, target_g_km, max_kwh)?;
-    let e_tar = estimate.capacity_target_kwh;
-    let unreachable = |best_g_km: f64| TargetError::Unreachable {
-        target_g_km,
-        max_kwh,
-        best_g_km,
-    };
-    let iteration = |row: &CapacityRow| Iteration {
-        capacity_kwh: row.capacity_kwh,
-        co2_weighted_g_km: row.co2_weighted_g_km,
-        r_cda_km: row.r_cda_km,
-        utility_factor_r_cda: row.utility_factor_r_cda,
-    };
     let mut iterations = vec![iteration(&first)];
     if (first.co2_weighted_g_km - target_g_km).abs() <= 1.0 {
         return verify_pack(
@@ -178,25 +199,119 @@ pub fn size_for_target(
             iterations,
         );
     }
-    let mut e = e_tar;
+    let mut next = estimate.capacity_target_kwh;
     for _ in 0..MAX_ITERATIONS {
+        // No capacity, or one already run (eq. 5 goes round in a circle): bisect instead.
+        let Some(e) = next.filter(|e| iterations.iter().all(|i| i.capacity_kwh != *e)) else {
+            break;
+        };
         let row = tests.row(e, uf)?;
         iterations.push(iteration(&row));
         if (row.co2_weighted_g_km - target_g_km).abs() <= 1.0 {
             return verify_pack(tests, uf, e, target_g_km, max_kwh, estimate, iterations);
         }
         if e >= max_kwh && row.co2_weighted_g_km > target_g_km {
-            return Err(unreachable(row.co2_weighted_g_km));
+            return Err(TargetError::Unreachable {
+                target_g_km,
+                max_kwh,
+                best_g_km: row.co2_weighted_g_km,
+            });
         }
-        e = next_capacity(uf, e, &row, target_g_km, max_kwh)?.2;
+        // A capacity that does not deplete, or whose eq. 4 asks no battery, is a point of the
+        // bisection too.
+        next = next_capacity(uf, e, &row, target_g_km, max_kwh)
+            .ok()
+            .flatten()
+            .map(|t| t.capacity_kwh);
     }
-    let last = iterations.last().expect("at least one iteration");
-    Err(TargetError::NoConvergence {
+    let search = Search {
+        uf,
         target_g_km,
-        iterations: iterations.len(),
-        last_kwh: last.capacity_kwh,
-        last_g_km: last.co2_weighted_g_km,
-    })
+        max_kwh,
+    };
+    let capacity_kwh = search.bisect(tests, &mut iterations)?;
+    verify_pack(
+        tests,
+        uf,
+        capacity_kwh,
+        target_g_km,
+        max_kwh,
+        estimate,
+        iterations,
+    )
+}
+
+/// A verification run's record.
+fn iteration(row: &CapacityRow) -> Iteration {
+    Iteration {
+        capacity_kwh: row.capacity_kwh,
+        co2_weighted_g_km: row.co2_weighted_g_km,
+        r_cda_km: row.r_cda_km,
+        utility_factor_r_cda: row.utility_factor_r_cda,
+    }
+}
+
+/// The search for the target by the verified CO2 where eq. 5 does not settle.
+struct Search<'a> {
+    uf: &'a UtilityFactor,
+    target_g_km: f64,
+    max_kwh: f64,
+}
+
+impl Search<'_> {
+    /// The capacity of the fewest whole strings whose CD+CS test meets the target, by
+    /// bisection on the count of strings between a pack that meets it (the smallest of the
+    /// runs so far that does, else the largest pack within `max_kwh`) and none; every run is
+    /// recorded in `iterations`. Where the CO2 does not fall with the capacity all the way,
+    /// the count found is one whose pack meets the target and one string less does not.
+    fn bisect(
+        &self,
+        tests: &mut Tests,
+        iterations: &mut Vec<Iteration>,
+    ) -> Result<f64, TargetError> {
+        let base = tests.vehicle.drive.battery.clone();
+        let string_kwh = base.with_parallel(1.0).nominal_energy_wh() / 1e3;
+        let pack_kwh =
+            |strings: usize| base.with_parallel(strings as f64).nominal_energy_wh() / 1e3;
+        let most = ((self.max_kwh / string_kwh + 1e-9).floor() as usize).max(1);
+        let mut meets = |strings: usize, iterations: &mut Vec<Iteration>| {
+            let row = tests.row(pack_kwh(strings), self.uf)?;
+            iterations.push(iteration(&row));
+            Ok::<_, TargetError>(row.co2_weighted_g_km <= self.target_g_km)
+        };
+        let smallest_met = iterations
+            .iter()
+            .filter(|i| i.co2_weighted_g_km <= self.target_g_km)
+            .map(|i| i.capacity_kwh)
+            .fold(f64::INFINITY, f64::min);
+        let seen = ((smallest_met / string_kwh - 1e-9).ceil().max(1.0) as usize).min(most);
+        let mut hi = seen;
+        if !meets(hi, iterations)? {
+            if hi == most || !meets(most, iterations)? {
+                let best_g_km = iterations
+                    .iter()
+                    .map(|i| i.co2_weighted_g_km)
+                    .fold(f64::INFINITY, f64::min);
+                return Err(TargetError::Unreachable {
+                    target_g_km: self.target_g_km,
+                    max_kwh: self.max_kwh,
+                    best_g_km,
+                });
+            }
+            hi = most;
+        }
+        // `lo` strings fail the target (0: none, never run).
+        let mut lo = 0;
+        while hi - lo > 1 {
+            let mid = lo + (hi - lo) / 2;
+            if meets(mid, iterations)? {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        Ok(pack_kwh(hi))
+    }
 }
 
 /// The capacity of the pack of whole parallel strings of `base`'s cells that holds at least
