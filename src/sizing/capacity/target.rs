@@ -274,10 +274,11 @@ impl Search<'_> {
         let pack_kwh =
             |strings: usize| base.with_parallel(strings as f64).nominal_energy_wh() / 1e3;
         let most = ((self.max_kwh / string_kwh + 1e-9).floor() as usize).max(1);
-        let mut meets = |strings: usize, iterations: &mut Vec<Iteration>| {
+        // the verified CO2 of a pack of `strings` strings, g/km
+        let mut co2 = |strings: usize, iterations: &mut Vec<Iteration>| {
             let row = tests.row(pack_kwh(strings), self.uf)?;
             iterations.push(iteration(&row));
-            Ok::<_, TargetError>(row.co2_weighted_g_km <= self.target_g_km)
+            Ok::<_, TargetError>(row.co2_weighted_g_km)
         };
         let smallest_met = iterations
             .iter()
@@ -286,16 +287,18 @@ impl Search<'_> {
             .fold(f64::INFINITY, f64::min);
         let seen = ((smallest_met / string_kwh - 1e-9).ceil().max(1.0) as usize).min(most);
         let mut hi = seen;
-        if !meets(hi, iterations)? {
-            if hi == most || !meets(most, iterations)? {
-                let best_g_km = iterations
-                    .iter()
-                    .map(|i| i.co2_weighted_g_km)
-                    .fold(f64::INFINITY, f64::min);
+        let at_hi = co2(hi, iterations)?;
+        if at_hi > self.target_g_km {
+            let largest_g_km = if hi == most {
+                at_hi
+            } else {
+                co2(most, iterations)?
+            };
+            if largest_g_km > self.target_g_km {
                 return Err(TargetError::Unreachable {
                     target_g_km: self.target_g_km,
                     max_kwh: self.max_kwh,
-                    best_g_km,
+                    best_g_km: largest_g_km,
                 });
             }
             hi = most;
@@ -304,7 +307,7 @@ impl Search<'_> {
         let mut lo = 0;
         while hi - lo > 1 {
             let mid = lo + (hi - lo) / 2;
-            if meets(mid, iterations)? {
+            if co2(mid, iterations)? <= self.target_g_km {
                 hi = mid;
             } else {
                 lo = mid;
