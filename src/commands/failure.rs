@@ -92,7 +92,7 @@ impl Failure {
                 "utility_factor",
                 Some(e.file.clone()),
                 e.line,
-                Some(e.field.clone()),
+                e.field.clone(),
             ),
             Failure::Usage(_) => ("usage", None, None, None),
             Failure::Report(e) => ("report", Some(e.dir.display().to_string()), None, None),

@@ -359,8 +359,12 @@ impl Plan {
                         self.axis_error(
                             k,
                             format!(
-                                "`{}` = {value} on {}: `{}`: {}",
-                                axis.field, self.vehicles[v].label, e.field, e.message
+                                "`{}` = {} on {}: `{}`: {}",
+                                axis.field,
+                                crate::spec::show(value),
+                                self.vehicles[v].label,
+                                e.field,
+                                e.message
                             ),
                         )
                     })?;

@@ -15,7 +15,8 @@ pub enum TableError {
     #[error("axis needs at least 2 points, found {0}")]
     TooShort(usize),
     #[error(
-        "axis must be strictly increasing, but point {index} ({value}) is not above the one before it"
+        "axis must be strictly increasing, but point {index} ({}) is not above the one before it",
+        crate::spec::show(*value)
     )]
     NotIncreasing { index: usize, value: f64 },
     #[error("value {index} is not a finite number")]

@@ -286,6 +286,75 @@ fn bad_curves_are_refused_with_file_line_and_field() {
 }
 
 #[test]
+fn an_empty_curve_name_a_huge_value_and_a_file_level_error_are_told_as_such() {
+    // issue 18, item 3.8: `--utility-factor ,` said "`` is given twice"; a huge value printed
+    // 309 digits; a file-level error gave the JSON `field: ""`.
+    let dir = tempfile::tempdir().unwrap();
+    for (curves, item) in [(",", "item 1 of 2"), ("eu-2017,", "item 2 of 2")] {
+        refused(
+            dir.path(),
+            curves,
+            &format!(
+                "--utility-factor: {item} is empty: give built-in curves (eu-2017, eu-6e-bis, eu-6e-bis-fcm) or files"
+            ),
+        );
+    }
+    let toml = dir.path().join("huge.toml");
+    fs::write(&toml, "norm_distance_km = 1e308\ncoefficients = [1.0]\n").unwrap();
+    refused(
+        dir.path(),
+        toml.to_str().unwrap(),
+        "norm_distance_km: 1e308 is out of range: d_n must be a positive distance of at most 100000 km",
+    );
+    let csv = dir.path().join("far.csv");
+    fs::write(&csv, "distance_km,utility_factor\n1e300,0.5\n").unwrap();
+    refused(
+        dir.path(),
+        csv.to_str().unwrap(),
+        "distance_km: 1e300 km is out of range: distances are in [0, 100000] km",
+    );
+    let forms = dir.path().join("neither.toml");
+    fs::write(&forms, "norm_distance_km = 800\n").unwrap();
+    let run = Command::cargo_bin("hevsize")
+        .unwrap()
+        .args([
+            "capacity",
+            "--json",
+            "--utility-factor",
+            forms.to_str().unwrap(),
+            "--vehicle",
+        ])
+        .arg(crate::shipped_vehicle("p2_phev"))
+        .arg("--out")
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(2));
+    let error: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(error["kind"], "utility_factor");
+    assert_eq!(error["field"], serde_json::Value::Null, "{error}");
+    assert_eq!(error["line"], serde_json::Value::Null, "{error}");
+    // a field's error still names it
+    let run = Command::cargo_bin("hevsize")
+        .unwrap()
+        .args([
+            "capacity",
+            "--json",
+            "--utility-factor",
+            toml.to_str().unwrap(),
+            "--vehicle",
+        ])
+        .arg(crate::shipped_vehicle("p2_phev"))
+        .arg("--out")
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    let error: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(error["field"], "norm_distance_km", "{error}");
+    assert_eq!(error["line"], 1, "{error}");
+}
+
+#[test]
 fn a_flat_curve_sizes_the_fewest_strings_that_meet_the_target() {
     // issue 18, item 3.7: a curve flat at 0.8 after 20 km, a curve at 1, and d_n = 1e-308 made
     // `capacity` exit 3 "did not settle" (eq. 5 inverts the curve), although packs met 48 g/km.

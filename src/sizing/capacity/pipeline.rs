@@ -20,7 +20,7 @@ use crate::sizing::pack::{PackDesign, design_pack};
 use crate::sizing::plausibility::{grid_charge_note, grid_charge_warning};
 use crate::vehicle::Vehicle;
 use crate::wltp::cd_cs::{CdCsTest, OvcResults};
-use crate::wltp::utility_factor::UtilityFactor;
+use crate::wltp::utility_factor::{UtilityFactor, built_in_names};
 
 /// What the capacity method is asked, each number checked in its range.
 #[derive(Debug, Clone, PartialEq)]
@@ -54,6 +54,14 @@ impl CapacityParams {
         }
         let sweep = &self.sweep_kwh;
         list_between("sweep", sweep, MIN_CAPACITY_KWH, MAX_CAPACITY_KWH, "kWh")?;
+        if let Some(i) = curve_names.iter().position(|n| n.trim().is_empty()) {
+            return Err(ParamError(format!(
+                "--utility-factor: item {} of {} is empty: give built-in curves ({}) or files, comma-separated",
+                i + 1,
+                curve_names.len(),
+                built_in_names()
+            )));
+        }
         if let Some((i, name)) = curve_names
             .iter()
             .enumerate()

@@ -2,9 +2,26 @@
 //! number checked and an error naming file, line and field.
 
 use super::*;
+use crate::spec::show;
 
-pub(super) fn line_of(text: &str, offset: usize) -> usize {
-    text[..offset.min(text.len())].matches('\n').count() + 1
+/// The 1-based line of a byte offset of a text, found by bisection over its line starts (a
+/// count of the newlines before each offset made a table of many points quadratic: 100 000
+/// points took 14.5 s).
+pub(super) struct Lines {
+    /// The offset of every newline.
+    newlines: Vec<usize>,
+}
+
+impl Lines {
+    pub(super) fn of(text: &str) -> Self {
+        Self {
+            newlines: text.match_indices('\n').map(|(i, _)| i).collect(),
+        }
+    }
+
+    pub(super) fn line(&self, offset: usize) -> usize {
+        self.newlines.partition_point(|&n| n < offset) + 1
+    }
 }
 
 #[derive(Deserialize)]
@@ -17,29 +34,29 @@ pub(super) struct CurveFile {
 }
 
 pub(super) fn shape_from_toml(file: &str, text: &str) -> Result<Shape, UfError> {
-    let err = |line: Option<usize>, field: &str, message: String| UfError {
+    let err = |line: Option<usize>, field: Option<&str>, message: String| UfError {
         file: file.into(),
         line,
-        field: field.into(),
+        field: field.map(String::from),
         message,
     };
+    let lines = Lines::of(text);
     let parsed: CurveFile = toml::from_str(text).map_err(|e| {
         err(
-            e.span().map(|s| line_of(text, s.start)),
-            "",
+            e.span().map(|s| lines.line(s.start)),
+            None,
             e.message().to_string(),
         )
     })?;
     let located = |v: Vec<toml::Spanned<f64>>| -> Vec<Located<f64>> {
         v.into_iter()
             .map(|s| {
-                let line = line_of(text, s.span().start);
+                let line = lines.line(s.span().start);
                 (s.into_inner(), Some(line))
             })
             .collect()
     };
-    let whole_line =
-        |s: &toml::Spanned<Vec<toml::Spanned<f64>>>| Some(line_of(text, s.span().start));
+    let whole_line = |s: &toml::Spanned<Vec<toml::Spanned<f64>>>| Some(lines.line(s.span().start));
     match parsed {
         CurveFile {
             norm_distance_km: Some(d_n),
@@ -47,7 +64,7 @@ pub(super) fn shape_from_toml(file: &str, text: &str) -> Result<Shape, UfError> 
             distance_km: None,
             utility_factor: None,
         } => {
-            let d_n_line = Some(line_of(text, d_n.span().start));
+            let d_n_line = Some(lines.line(d_n.span().start));
             let c_line = whole_line(&c);
             exponential_shape(
                 file,
@@ -65,7 +82,7 @@ pub(super) fn shape_from_toml(file: &str, text: &str) -> Result<Shape, UfError> 
             if d.get_ref().len() != u.get_ref().len() {
                 return Err(err(
                     u_line,
-                    "utility_factor",
+                    Some("utility_factor"),
                     format!(
                         "{} values for {} distances: give one UF per distance",
                         u.get_ref().len(),
@@ -74,7 +91,7 @@ pub(super) fn shape_from_toml(file: &str, text: &str) -> Result<Shape, UfError> 
                 ));
             }
             if d.get_ref().is_empty() {
-                return Err(err(d_line, "distance_km", "no points".into()));
+                return Err(err(d_line, Some("distance_km"), "no points".into()));
             }
             let points = located(d.into_inner())
                 .into_iter()
@@ -85,7 +102,7 @@ pub(super) fn shape_from_toml(file: &str, text: &str) -> Result<Shape, UfError> 
         }
         _ => Err(err(
             None,
-            "",
+            None,
             "a utility-factor file gives either `norm_distance_km` and `coefficients` (the exponential form) or `distance_km` and `utility_factor` arrays (a table)".into(),
         )),
     }
@@ -99,14 +116,18 @@ pub(super) fn exponential_shape(
     let err = |line: Option<usize>, field: &str, message: String| UfError {
         file: file.into(),
         line,
-        field: field.into(),
+        field: Some(field.into()),
         message,
     };
     if !(d_n.is_finite() && d_n > 0.0 && d_n <= MAX_DISTANCE_KM) {
         return Err(err(
             d_n_line,
             "norm_distance_km",
-            format!("{d_n} is out of range: d_n must be in (0, {MAX_DISTANCE_KM}] km"),
+            format!(
+                "{} is out of range: d_n must be a positive distance of at most {} km",
+                show(d_n),
+                show(MAX_DISTANCE_KM)
+            ),
         ));
     }
     if coefficients.is_empty() || coefficients.len() > MAX_COEFFICIENTS {
@@ -128,8 +149,9 @@ pub(super) fn exponential_shape(
             *line,
             &format!("coefficients[{i}]"),
             format!(
-                "C_{} = {c} is out of range: coefficients are finite, |C| <= 1e12",
-                i + 1
+                "C_{} = {} is out of range: coefficients are finite, |C| <= 1e12",
+                i + 1,
+                show(*c)
             ),
         ));
     }
@@ -143,7 +165,8 @@ pub(super) fn exponential_shape(
                 c_line,
                 "coefficients",
                 format!(
-                    "the curve decreases at {d} km (UF {u:.6} after {last:.6}): a utility factor never decreases with distance"
+                    "the curve decreases at {} km (UF {u:.6} after {last:.6}): a utility factor never decreases with distance",
+                    show(d)
                 ),
             ));
         }
@@ -165,7 +188,7 @@ pub(super) fn table_shape(
     let err = |line: Option<usize>, field: String, message: String| UfError {
         file: file.into(),
         line,
-        field,
+        field: Some(field),
         message,
     };
     let (mut last_d, mut last_u) = (None::<f64>, 0.0);
@@ -175,7 +198,11 @@ pub(super) fn table_shape(
             return Err(err(
                 line,
                 at(distance_field),
-                format!("{d} km is out of range: distances are in [0, {MAX_DISTANCE_KM}] km"),
+                format!(
+                    "{} km is out of range: distances are in [0, {}] km",
+                    show(d),
+                    show(MAX_DISTANCE_KM)
+                ),
             ));
         }
         if let Some(prev) = last_d
@@ -184,14 +211,18 @@ pub(super) fn table_shape(
             return Err(err(
                 line,
                 at(distance_field),
-                format!("{d} km does not increase (previous point at {prev} km)"),
+                format!(
+                    "{} km does not increase (previous point at {} km)",
+                    show(d),
+                    show(prev)
+                ),
             ));
         }
         if !(u.is_finite() && (0.0..=1.0).contains(&u)) {
             return Err(err(
                 u_line,
                 at(uf_field),
-                format!("{u} is out of range: a utility factor is in [0, 1]"),
+                format!("{} is out of range: a utility factor is in [0, 1]", show(u)),
             ));
         }
         if u < last_u {
@@ -199,7 +230,10 @@ pub(super) fn table_shape(
                 u_line,
                 at(uf_field),
                 format!(
-                    "{u} at {d} km is below {last_u} before it: a utility factor never decreases with distance"
+                    "{} at {} km is below {} before it: a utility factor never decreases with distance",
+                    show(u),
+                    show(d),
+                    show(last_u)
                 ),
             ));
         }
@@ -215,7 +249,7 @@ pub(super) fn table_from_csv(file: &str, text: &str) -> Result<Shape, UfError> {
     let err = |line: Option<usize>, message: String| UfError {
         file: file.into(),
         line,
-        field: String::new(),
+        field: None,
         message,
     };
     let mut reader = csv::ReaderBuilder::new()
@@ -250,7 +284,7 @@ pub(super) fn table_from_csv(file: &str, text: &str) -> Result<Shape, UfError> {
             raw.parse().map_err(|_| UfError {
                 file: file.into(),
                 line,
-                field: name.into(),
+                field: Some(name.into()),
                 message: format!("`{raw}` is not a number"),
             })
         };
@@ -266,7 +300,9 @@ pub(super) fn table_from_csv(file: &str, text: &str) -> Result<Shape, UfError> {
     }
     // Errors name the column; the line says which row.
     table_shape(file, &points, "distance_km", "utility_factor").map_err(|e| UfError {
-        field: e.field.split('[').next().unwrap_or("").into(),
+        field: e
+            .field
+            .map(|f| f.split('[').next().unwrap_or_default().into()),
         ..e
     })
 }

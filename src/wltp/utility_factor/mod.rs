@@ -77,12 +77,27 @@ pub struct UtilityFactor {
 
 /// What is wrong with a user's curve: the file, its 1-based line where known, the field.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{file}{}: {}{message}", line.map(|l| format!(":{l}")).unwrap_or_default(), if field.is_empty() { String::new() } else { format!("{field}: ") })]
+#[error("{}{}{message}", location(file, *line), field.as_ref().map(|f| format!("{f}: ")).unwrap_or_default())]
 pub struct UfError {
     pub file: String,
     pub line: Option<usize>,
-    pub field: String,
+    /// The field, where the fault is in one (`None` for the file as a whole).
+    pub field: Option<String>,
     pub message: String,
+}
+
+/// `file:line: `, `file: `, or nothing for an empty name.
+fn location(file: &str, line: Option<usize>) -> String {
+    match line {
+        _ if file.is_empty() => String::new(),
+        Some(l) => format!("{file}:{l}: "),
+        None => format!("{file}: "),
+    }
+}
+
+/// The built-in curves' names, for messages.
+pub fn built_in_names() -> String {
+    BUILT_IN.map(|b| b.0).join(", ")
 }
 
 impl UtilityFactor {
@@ -107,15 +122,26 @@ impl UtilityFactor {
         if let Some(&(name, d_n)) = BUILT_IN.iter().find(|(n, _)| *n == name_or_path) {
             return Ok(Self::eu(name, d_n));
         }
+        if name_or_path.trim().is_empty() {
+            return Err(UfError {
+                file: String::new(),
+                line: None,
+                field: None,
+                message: format!(
+                    "an empty curve name: give a built-in curve ({}) or a utility-factor file",
+                    built_in_names()
+                ),
+            });
+        }
         let path = Path::new(name_or_path);
         if path.extension().is_none() && !path.exists() {
             return Err(UfError {
                 file: name_or_path.into(),
                 line: None,
-                field: String::new(),
+                field: None,
                 message: format!(
                     "no built-in utility factor of that name (built in: {}) and no such file",
-                    BUILT_IN.map(|b| b.0).join(", ")
+                    built_in_names()
                 ),
             });
         }
@@ -137,7 +163,7 @@ impl UtilityFactor {
         let text = std::fs::read_to_string(path).map_err(|e| UfError {
             file: file.clone(),
             line: None,
-            field: String::new(),
+            field: None,
             message: format!("cannot read the utility-factor file: {e}"),
         })?;
         let is_csv = path

@@ -234,7 +234,7 @@ fn bad_curves_name_file_line_and_field() {
             "norm_distance_km = 0\ncoefficients = [1.0]\n",
             Some(1),
             "norm_distance_km",
-            "(0, 100000] km",
+            "a positive distance of at most 100000 km",
         ),
         (
             "j.toml",
@@ -283,6 +283,7 @@ fn bad_curves_name_file_line_and_field() {
         let p = write(&dir, name, text);
         let e = UtilityFactor::resolve(p.to_str().unwrap()).unwrap_err();
         assert_eq!(e.line, line, "{name}: {e}");
+        let field = (!field.is_empty()).then(|| field.to_string());
         assert_eq!(e.field, field, "{name}: {e}");
         assert!(e.message.contains(says), "{name}: {e}");
         assert!(e.to_string().starts_with(&p.display().to_string()), "{e}");
@@ -293,4 +294,43 @@ fn bad_curves_name_file_line_and_field() {
             .contains("built in: eu-2017, eu-6e-bis, eu-6e-bis-fcm"),
         "{e}"
     );
+}
+
+#[test]
+fn lines_agree_with_a_count_of_the_newlines_before_every_offset() {
+    let text = "a = [1,\n 2,\n\n 3]\n# end";
+    let lines = file::Lines::of(text);
+    for offset in 0..=text.len() + 2 {
+        let counted = text[..offset.min(text.len())].matches('\n').count() + 1;
+        assert_eq!(lines.line(offset), counted, "offset {offset}");
+    }
+}
+
+#[test]
+fn a_toml_table_of_many_points_reads_with_the_line_of_each() {
+    // issue 18, item 3.8: each point's line was counted from the start of the file, so 100 000
+    // points took 14.5 s; a fault at the last point is told at its line
+    let n = 100_000;
+    let distances: Vec<String> = (1..=n).map(|i| format!("{}", i as f64 * 0.01)).collect();
+    let mut ufs: Vec<String> = (1..=n)
+        .map(|i| format!("{}", i as f64 / n as f64))
+        .collect();
+    let good = format!(
+        "distance_km = [\n{}]\nutility_factor = [\n{}]\n",
+        distances.join(",\n"),
+        ufs.join(",\n")
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let curve = UtilityFactor::from_file(&write(&dir, "many.toml", &good)).unwrap();
+    assert_relative_eq!(curve.value(500.0), 0.5, epsilon = 1e-9);
+    ufs[n - 1] = "0.1".into();
+    let bad = format!(
+        "distance_km = [\n{}]\nutility_factor = [\n{}]\n",
+        distances.join(",\n"),
+        ufs.join(",\n")
+    );
+    let e = UtilityFactor::from_file(&write(&dir, "falls.toml", &bad)).unwrap_err();
+    // the header, n distances, the closing line's header, n factors
+    assert_eq!(e.line, Some(2 * n + 2), "{e}");
+    assert_eq!(e.field.as_deref(), Some("utility_factor[99999]"));
 }
