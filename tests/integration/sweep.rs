@@ -714,3 +714,18 @@ fn bad_plans_name_the_file_line_and_axis() {
     ));
     assert!(e.contains("relative to the plan's directory"), "{e}");
 }
+
+#[test]
+fn huge_axis_values_print_in_exponent_notation() {
+    // issue 18, item 3.8: a value of 1e308 printed its 309 digits
+    let head = "name = \"bad\"\nevaluation = \"simulate\"\nvehicles = [VEHICLE]\ncycles = [\"wltc_class3b\"]\n";
+    let e = bad_plan(&format!(
+        "{head}\n[[axes]]\nfield = \"body.mass_kg\"\nvalues = [3000.0, 1e308]\n{OBJECTIVES}"
+    ));
+    assert!(e.contains("`body.mass_kg` = 1e308 on"), "{e}");
+    let e = bad_plan(&format!(
+        "{head}\n[[axes]]\nfield = \"body.mass_kg\"\nrange = {{ from = 1e308, to = 1.0, step = 1e-300 }}\n{OBJECTIVES}"
+    ));
+    assert!(e.contains("from 1e308 to 1 in steps of 1e-300"), "{e}");
+    assert!(!e.contains("0000000000"), "{e}");
+}

@@ -12,7 +12,7 @@ use super::{
 };
 use crate::cycle::Cycle;
 use crate::report::fingerprint;
-use crate::spec::SpecError;
+use crate::spec::{SpecError, show};
 use crate::sweep::evaluate::Evaluation;
 use crate::sweep::setting::numeric_field;
 use crate::wltp::utility_factor::UtilityFactor;
@@ -296,7 +296,11 @@ pub(super) fn axis(
         ));
     }
     if let Some(k) = (0..list.len()).find(|&k| list[..k].contains(&list[k])) {
-        return Err(err(span, at(what), format!("{} is given twice", list[k])));
+        return Err(err(
+            span,
+            at(what),
+            format!("{} is given twice", show(list[k])),
+        ));
     }
     if matches!(values, AxisValues::Scale(_)) && list.iter().any(|&f| f <= 0.0) {
         return Err(err(span, at(what), "scale factors must be > 0".into()));
@@ -317,8 +321,12 @@ pub(super) fn axis(
                 span,
                 at(what),
                 format!(
-                    "{bad} is out of range: `{}`, {}, must be in [{}, {}]",
-                    p.name, p.doc, p.min, p.max
+                    "{} is out of range: `{}`, {}, must be in [{}, {}]",
+                    show(bad),
+                    p.name,
+                    p.doc,
+                    show(p.min),
+                    show(p.max)
                 ),
             ));
         }
@@ -336,7 +344,9 @@ fn range_values(r: &RangeSpec) -> Result<Vec<f64>, String> {
     if !(r.step > 0.0 && r.to >= r.from && r.step.is_finite() && r.from.is_finite()) {
         return Err(format!(
             "from {} to {} in steps of {}: needs step > 0 and to >= from",
-            r.from, r.to, r.step
+            show(r.from),
+            show(r.to),
+            show(r.step)
         ));
     }
     let steps = ((r.to - r.from) / r.step + 1e-9).floor();
