@@ -291,7 +291,12 @@ pub struct SweepArgs {
     /// Run shard K of N only: the points at positions i with i mod N = K in the plan's point
     /// list sorted by id (stable across machines and reruns). The shard's report goes to
     /// <out>/part-K-of-N/ (a rerun replaces it); `hevsize merge` joins the parts.
-    #[arg(long, value_name = "K/N", conflicts_with = "shards")]
+    #[arg(
+        long,
+        value_name = "K/N",
+        conflicts_with = "shards",
+        allow_hyphen_values = true
+    )]
     pub shard: Option<String>,
     /// Run one shard of N, K taken from SLURM_ARRAY_TASK_ID (a Slurm job array, --array=0-(N-1))
     /// or JOB_COMPLETION_INDEX (a Kubernetes Indexed Job).

@@ -334,6 +334,28 @@ fn every_numeric_flag_refuses_what_no_machine_has_naming_itself() {
         }
     }
     assert_eq!(cases, 18 * values.len() + 5);
+    // `--shard K/N` holds two numbers
+    let dir = tempfile::tempdir().unwrap();
+    for value in ["-1/2", "1e308/2", "nan/3", "1/inf", "0/0", "2/2"] {
+        let output = Command::cargo_bin("hevsize")
+            .unwrap()
+            .current_dir(super::repo_root())
+            .args([
+                "sweep",
+                "--plan",
+                "plans/table4.toml",
+                "--shard",
+                value,
+                "--quiet",
+            ])
+            .arg("--out")
+            .arg(dir.path().join("out"))
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "--shard {value}:\n{stderr}");
+        assert!(stderr.contains("--shard"), "--shard {value}:\n{stderr}");
+    }
 }
 
 #[test]
