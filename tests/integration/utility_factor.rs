@@ -284,3 +284,121 @@ fn bad_curves_are_refused_with_file_line_and_field() {
         "`eu-2017` is given twice",
     );
 }
+
+#[test]
+fn an_empty_curve_name_a_huge_value_and_a_file_level_error_are_told_as_such() {
+    // issue 18, item 3.8: `--utility-factor ,` said "`` is given twice"; a huge value printed
+    // 309 digits; a file-level error gave the JSON `field: ""`.
+    let dir = tempfile::tempdir().unwrap();
+    for (curves, item) in [(",", "item 1 of 2"), ("eu-2017,", "item 2 of 2")] {
+        refused(
+            dir.path(),
+            curves,
+            &format!(
+                "--utility-factor: {item} is empty: give built-in curves (eu-2017, eu-6e-bis, eu-6e-bis-fcm) or files"
+            ),
+        );
+    }
+    let toml = dir.path().join("huge.toml");
+    fs::write(&toml, "norm_distance_km = 1e308\ncoefficients = [1.0]\n").unwrap();
+    refused(
+        dir.path(),
+        toml.to_str().unwrap(),
+        "norm_distance_km: 1e308 is out of range: d_n must be a positive distance of at most 100000 km",
+    );
+    let csv = dir.path().join("far.csv");
+    fs::write(&csv, "distance_km,utility_factor\n1e300,0.5\n").unwrap();
+    refused(
+        dir.path(),
+        csv.to_str().unwrap(),
+        "distance_km: 1e300 km is out of range: distances are in [0, 100000] km",
+    );
+    let forms = dir.path().join("neither.toml");
+    fs::write(&forms, "norm_distance_km = 800\n").unwrap();
+    let run = Command::cargo_bin("hevsize")
+        .unwrap()
+        .args([
+            "capacity",
+            "--json",
+            "--utility-factor",
+            forms.to_str().unwrap(),
+            "--vehicle",
+        ])
+        .arg(crate::shipped_vehicle("p2_phev"))
+        .arg("--out")
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(2));
+    let error: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(error["kind"], "utility_factor");
+    assert_eq!(error["field"], serde_json::Value::Null, "{error}");
+    assert_eq!(error["line"], serde_json::Value::Null, "{error}");
+    // a field's error still names it
+    let run = Command::cargo_bin("hevsize")
+        .unwrap()
+        .args([
+            "capacity",
+            "--json",
+            "--utility-factor",
+            toml.to_str().unwrap(),
+            "--vehicle",
+        ])
+        .arg(crate::shipped_vehicle("p2_phev"))
+        .arg("--out")
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    let error: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(error["field"], "norm_distance_km", "{error}");
+    assert_eq!(error["line"], 1, "{error}");
+}
+
+#[test]
+fn a_flat_curve_sizes_the_fewest_strings_that_meet_the_target() {
+    // issue 18, item 3.7: a curve flat at 0.8 after 20 km, a curve at 1, and d_n = 1e-308 made
+    // `capacity` exit 3 "did not settle" (eq. 5 inverts the curve), although packs met 48 g/km.
+    // Each is sized now by bisection on the verified CO2: its pack meets the target and the
+    // pack of one string fewer, run too, does not (or it is one string).
+    let dir = tempfile::tempdir().unwrap();
+    let curves = [
+        (
+            "flat.csv",
+            "distance_km,utility_factor\n5,0.3\n10,0.55\n20,0.8\n100,0.8\n",
+            7,
+        ),
+        ("one.csv", "distance_km,utility_factor\n10,1\n20,1\n", 3),
+        (
+            "tiny_dn.toml",
+            "norm_distance_km = 1e-308\n\
+             coefficients = [26.25, -38.94, -631.05, 5964.83, -25095, 60380.2, -87517, 75513.8, -35749, 7154.94]\n",
+            1,
+        ),
+    ];
+    for (name, text, strings) in curves {
+        let curve = dir.path().join(name);
+        fs::write(&curve, text).unwrap();
+        let s = capacity(
+            &dir.path().join(format!("out-{name}")),
+            &["--utility-factor", curve.to_str().unwrap(), "--sweep", "10"],
+        );
+        let co2 = num(&s["wltp"]["co2_weighted_g_km"]);
+        assert!(co2 <= 48.0, "{name}: {co2} g/km");
+        assert_eq!(
+            num(&s["pack"]["cells_in_parallel"]),
+            strings as f64,
+            "{name}"
+        );
+        let pack_kwh = num(&s["pack"]["energy_kwh"]);
+        if strings > 1 {
+            let fewer_kwh = pack_kwh * (strings - 1) as f64 / strings as f64;
+            let fewer = s["iterations"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|i| (num(&i["capacity_kwh"]) - fewer_kwh).abs() < 1e-3)
+                .unwrap_or_else(|| panic!("{name}: no run of {fewer_kwh} kWh"));
+            assert!(num(&fewer["co2_weighted_g_km"]) > 48.0, "{name}: {fewer:?}");
+        }
+    }
+}

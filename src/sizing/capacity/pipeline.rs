@@ -13,14 +13,14 @@ use crate::cycle::Cycle;
 use crate::powertrain::RPM_TO_RAD_S;
 use crate::powertrain::motor::Motor;
 use crate::sim::TraceMiss;
-use crate::sizing::checks::{MAX_CO2_G_KM, ParamError, between, list_between, positive_up_to};
+use crate::sizing::checks::{MAX_CO2_G_KM, MIN_CO2_G_KM, ParamError, between, list_between};
 use crate::sizing::ev_performance::{EvPerformance, TractionPoint, ev_performance, traction_curve};
 use crate::sizing::ice_only::ice_only_run;
 use crate::sizing::pack::{PackDesign, design_pack};
 use crate::sizing::plausibility::{grid_charge_note, grid_charge_warning};
 use crate::vehicle::Vehicle;
 use crate::wltp::cd_cs::{CdCsTest, OvcResults};
-use crate::wltp::utility_factor::UtilityFactor;
+use crate::wltp::utility_factor::{UtilityFactor, built_in_names};
 
 /// What the capacity method is asked, each number checked in its range.
 #[derive(Debug, Clone, PartialEq)]
@@ -39,7 +39,8 @@ impl CapacityParams {
     /// Every number in its range, each curve named once (`curve_names` are the names given,
     /// before they resolve to `utility_factors`).
     pub fn check(&self, curve_names: &[String]) -> Result<(), ParamError> {
-        positive_up_to("target-co2", self.target_co2_g_km, MAX_CO2_G_KM, "g/km")?;
+        let co2 = self.target_co2_g_km;
+        between("target-co2", co2, MIN_CO2_G_KM, MAX_CO2_G_KM, "g/km")?;
         let max = self.max_kwh;
         between("max-kwh", max, MIN_CAPACITY_KWH, MAX_CAPACITY_KWH, "kWh")?;
         if let Some(e) = self.tentative_kwh {
@@ -53,6 +54,14 @@ impl CapacityParams {
         }
         let sweep = &self.sweep_kwh;
         list_between("sweep", sweep, MIN_CAPACITY_KWH, MAX_CAPACITY_KWH, "kWh")?;
+        if let Some(i) = curve_names.iter().position(|n| n.trim().is_empty()) {
+            return Err(ParamError(format!(
+                "--utility-factor: item {} of {} is empty: give built-in curves ({}) or files, comma-separated",
+                i + 1,
+                curve_names.len(),
+                built_in_names()
+            )));
+        }
         if let Some((i, name)) = curve_names
             .iter()
             .enumerate()
