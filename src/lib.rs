@@ -29,6 +29,7 @@ pub mod cycle;
 pub mod demand;
 pub mod ems;
 pub mod powertrain;
+pub mod quote;
 pub mod report;
 pub mod sim;
 pub mod sizing;

@@ -18,12 +18,14 @@ macro_rules! errln {
 
 mod cli;
 mod commands;
+mod excerpt;
 mod stdout;
 
 use std::process::ExitCode;
 
 use clap::Parser;
 use commands::Failure;
+use hevsize::quote;
 
 fn main() -> ExitCode {
     let cli = match cli::Cli::try_parse() {
@@ -65,37 +67,48 @@ fn main() -> ExitCode {
 
 /// A command line clap cannot parse: its message on stderr (exit 2), and with `--json` anywhere
 /// on the line the JSON error object on stdout too. Help and version print as usual (exit 0).
+/// A message that quotes control characters of an argument shows them escaped, uncoloured.
 fn usage_error(e: clap::Error) -> ! {
+    let rendered = e.render().to_string();
     if e.use_stderr() && std::env::args_os().any(|a| a == "--json") {
-        let rendered = e.render().to_string();
         let message = rendered.lines().next().unwrap_or_default();
         let message = message.strip_prefix("error: ").unwrap_or(message);
         outln!(
             "{}",
-            commands::error_json("usage", message, None, None, None, 2)
+            commands::error_json("usage", &quote::escaped(message), None, None, None, 2)
         );
     }
-    e.exit()
+    let _ = stdout::finish();
+    if !e.use_stderr() || rendered.lines().all(|l| quote::escaped(l) == l) {
+        e.exit()
+    }
+    for line in rendered.lines() {
+        errln!("{}", quote::escaped(line));
+    }
+    std::process::exit(e.exit_code())
 }
 
-/// Prints a failure on stderr; spec errors with their source line and a caret.
+/// Prints a failure on stderr, control characters escaped (`hevsize::quote`); spec errors with
+/// their one source line and a caret (see `excerpt`).
 fn report(failure: &Failure) {
     if let Failure::Spec(e) = failure
         && let Some(span) = &e.span
     {
-        let diagnostic = miette::MietteDiagnostic::new(e.to_string())
+        let excerpt = quote::line_excerpt(&e.text, span);
+        let diagnostic = miette::MietteDiagnostic::new(quote::escaped(&e.to_string()))
             .with_code(if e.field.is_empty() {
                 "hevsize::spec".to_string()
             } else {
-                format!("hevsize::spec::{}", e.field)
+                format!("hevsize::spec::{}", quote::escaped(&e.field))
             })
-            .with_label(miette::LabeledSpan::at(span.clone(), "here"));
-        let report = miette::Report::new(diagnostic).with_source_code(miette::NamedSource::new(
-            e.file.display().to_string(),
-            e.text.clone(),
+            .with_label(miette::LabeledSpan::at(excerpt.span.clone(), "here"));
+        let report = miette::Report::new(diagnostic).with_source_code(excerpt::OneLine::new(
+            quote::escaped(&e.file.display().to_string()),
+            excerpt,
+            e.line_column().map_or(0, |(_, column)| column - 1),
         ));
         errln!("{report:?}");
         return;
     }
-    errln!("error: {failure}");
+    errln!("error: {}", quote::escaped(&failure.to_string()));
 }

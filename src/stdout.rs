@@ -7,10 +7,15 @@ use std::sync::{Mutex, PoisonError};
 /// The first write error other than a closed pipe.
 static FAILED: Mutex<Option<io::Error>> = Mutex::new(None);
 
-/// Writes one line (the body of `outln!`).
+/// Writes one line (the body of `outln!`), control characters other than line breaks escaped:
+/// the summary quotes names from the inputs (the vehicle's, a cycle's phases).
 pub fn line(args: std::fmt::Arguments) {
+    let text = hevsize::quote::escaped_lines(&args.to_string());
     let mut out = io::stdout().lock();
-    if let Err(e) = out.write_fmt(args).and_then(|()| out.write_all(b"\n")) {
+    if let Err(e) = out
+        .write_all(text.as_bytes())
+        .and_then(|()| out.write_all(b"\n"))
+    {
         keep(e);
     }
 }

@@ -57,7 +57,7 @@ pub fn run(args: &CapacityArgs) -> Result<(), Failure> {
     let (vehicle, cycle) = (&loaded.vehicle, &loaded.cycle);
     // Before the run, so that a run that then fails is told too.
     if let Some(warning) = grid_charge_warning(vehicle.drive.grid_chargeable) {
-        errln!("warning: {warning}");
+        errln!("warning: {}", hevsize::quote::escaped(&warning));
     }
     let progress = Progress::new(&args.common);
     let report = run_capacity(vehicle, cycle, &params, &|stage| progress.say(stage))?;

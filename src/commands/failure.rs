@@ -1,6 +1,7 @@
 //! What can end a command: the exit code of each and the JSON error object of `--json`.
 
 use hevsize::cycle::CycleError;
+use hevsize::quote;
 use hevsize::report::finite::NonFinite;
 use hevsize::report::{ReportError, WriteError};
 use hevsize::sizing::TraceMiss;
@@ -107,7 +108,16 @@ impl Failure {
                 Some(e.quantity.clone()),
             ),
         };
-        error_json(kind, &self.to_string(), file, line, field, self.exit_code())
+        // As on stderr: control characters escaped, in the file and the field too.
+        let escaped = |s: Option<String>| s.map(|s| quote::escaped(&s));
+        error_json(
+            kind,
+            &quote::escaped(&self.to_string()),
+            escaped(file),
+            line,
+            escaped(field),
+            self.exit_code(),
+        )
     }
 }
 

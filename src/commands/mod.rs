@@ -142,7 +142,7 @@ pub fn finish<T: serde::Serialize>(
 ) -> Result<Option<Vec<PathBuf>>, Failure> {
     let committed = out.commit()?;
     for note in &committed.notes {
-        errln!("note: {note}");
+        errln!("note: {}", hevsize::quote::escaped(note));
     }
     if common.json {
         outln!("{}", report_json(summary));

@@ -58,7 +58,7 @@ pub fn run(args: &PowerArgs) -> Result<(), Failure> {
     let report = run_power(vehicle, cycle, &params, &|stage| progress.say(stage))?;
     let row_warnings = report.validation.iter().filter_map(|r| r.warning.as_ref());
     for warning in report.warnings.iter().chain(row_warnings) {
-        errln!("warning: {warning}");
+        errln!("warning: {}", hevsize::quote::escaped(warning));
     }
 
     let procedure = "the WLTP charge-sustaining balance criterion of the validation runs";

@@ -140,7 +140,7 @@ pub fn default_dir(plan_name: &str, what: &str) -> PathBuf {
 fn commit(out: hevsize::report::OutDir) -> Result<Vec<PathBuf>, Failure> {
     let committed = out.commit()?;
     for note in &committed.notes {
-        errln!("note: {note}");
+        errln!("note: {}", hevsize::quote::escaped(note));
     }
     Ok(committed.files)
 }

@@ -1,6 +1,7 @@
 //! A cycle from CSV text: the columns, the checks of every sample, the phases.
 
 use super::{Cycle, CycleError, MAX_SPEED_KMH, MAX_TIME_STEP_S, Phase};
+use crate::quote::quoted;
 
 impl Cycle {
     /// Parses CSV text; `name` names the cycle and, in errors, the source.
@@ -34,7 +35,8 @@ impl Cycle {
                 return Err(err(
                     hline,
                     format!(
-                        "column `{h}` appears twice (columns {} and {}): give each column once",
+                        "column `{}` appears twice (columns {} and {}): give each column once",
+                        quoted(h),
                         first + 1,
                         i + 1
                     ),
@@ -55,7 +57,8 @@ impl Cycle {
                     return Err(err(
                         hline,
                         format!(
-                            "unknown column `{other}`: valid columns are time_s, speed_kmh or speed_m_s, and phase"
+                            "unknown column `{}`: valid columns are time_s, speed_kmh or speed_m_s, and phase",
+                            quoted(other)
                         ),
                     ));
                 }
@@ -86,9 +89,12 @@ impl Cycle {
                 }
                 let v: f64 = raw
                     .parse()
-                    .map_err(|_| err(line, format!("{what} `{raw}` is not a number")))?;
+                    .map_err(|_| err(line, format!("{what} `{}` is not a number", quoted(raw))))?;
                 if !v.is_finite() {
-                    return Err(err(line, format!("{what} `{raw}` is not a finite number")));
+                    return Err(err(
+                        line,
+                        format!("{what} `{}` is not a finite number", quoted(raw)),
+                    ));
                 }
                 Ok(v)
             };

@@ -7,6 +7,7 @@ use std::path::Path;
 use super::error::SpecError;
 use super::fuel_map::{MapInput, MapSource};
 use super::locate::Ctx;
+use crate::quote::quoted;
 
 /// Byte ranges of the comma-separated cells of `text[line]`, each without its blanks.
 fn cells(text: &str, line: &Range<usize>) -> Vec<Range<usize>> {
@@ -71,7 +72,7 @@ pub(super) fn read(c: &Ctx, name: &str) -> Result<MapInput, SpecError> {
     let number = |span: &Range<usize>| {
         let s = &text[span.clone()];
         s.parse::<f64>()
-            .map_err(|_| bad(span.clone(), format!("`{s}` is not a number")))
+            .map_err(|_| bad(span.clone(), format!("`{}` is not a number", quoted(s))))
     };
     let torque_nm = header[1..]
         .iter()

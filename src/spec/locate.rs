@@ -136,10 +136,131 @@ impl<'a> Ctx<'a> {
         Ok(v)
     }
 }
+/// The dotted path of a key or a table header given twice, from the span of the second (where
+/// the parser's "duplicate key" points); `None` where the span holds neither.
+pub(crate) fn duplicate_path(text: &str, span: &Range<usize>) -> Option<String> {
+    let start = span.start.min(text.len());
+    if !text.is_char_boundary(start) {
+        return None;
+    }
+    let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
+    let line_end = text[start..].find('\n').map_or(text.len(), |i| start + i);
+    let line = text[line_start..line_end].trim_start();
+    if let Some(header) = header_path(line) {
+        return Some(header);
+    }
+    let key = text.get(span.clone())?;
+    let key = dotted(key)?;
+    let (doc, _) = toml::de::DeTable::parse_recoverable(text);
+    let table = table_before(text, doc.get_ref(), line_start).unwrap_or_default();
+    Some(if table.is_empty() {
+        key
+    } else {
+        format!("{table}.{key}")
+    })
+}
+
+/// The dotted path of a `[table]` or `[[array]]` header line.
+fn header_path(line: &str) -> Option<String> {
+    let inner = line.strip_prefix('[')?;
+    let inner = inner.strip_prefix('[').unwrap_or(inner);
+    dotted(&inner[..inner.find(']')?])
+}
+
+/// A key as written (`a . "b"`) as a dotted path (`a.b`).
+fn dotted(key: &str) -> Option<String> {
+    let parts: Vec<&str> = key
+        .split('.')
+        .map(|p| p.trim().trim_matches(|c| c == '"' || c == '\''))
+        .collect();
+    (!parts.iter().any(|p| p.is_empty())).then(|| parts.join("."))
+}
+
+/// The dotted path of the last table header before byte `offset` (`axes[1]` for the second of
+/// an array of tables); `None` before the first. A header is a line that starts with `[` and
+/// names a table of `doc` (a row of a multi-line array names none).
+fn table_before(text: &str, doc: &toml::de::DeTable, offset: usize) -> Option<String> {
+    let mut last = None;
+    // How many `[[name]]` headers of each name came before.
+    let mut arrays: Vec<(String, usize)> = Vec::new();
+    for line in text[..offset.min(text.len())].lines() {
+        let line = line.trim_start();
+        let Some(path) = header_path(line) else {
+            continue;
+        };
+        if line.starts_with("[[") && names(doc, &path, true) {
+            let index = match arrays.iter_mut().find(|(name, _)| *name == path) {
+                Some((_, count)) => {
+                    *count += 1;
+                    *count - 1
+                }
+                None => {
+                    arrays.push((path.clone(), 1));
+                    0
+                }
+            };
+            last = Some(format!("{path}[{index}]"));
+        } else if !line.starts_with("[[") && names(doc, &path, false) {
+            last = Some(path);
+        }
+    }
+    last
+}
+
+/// Whether `doc` holds a table (or an array, the last of whose tables is looked into) at a
+/// dotted path.
+fn names(doc: &toml::de::DeTable, path: &str, array: bool) -> bool {
+    let mut table = doc;
+    let parts: Vec<&str> = path.split('.').collect();
+    for (i, part) in parts.iter().enumerate() {
+        let Some(value) = table.get(*part).map(|v| v.get_ref()) else {
+            return false;
+        };
+        if array && i + 1 == parts.len() {
+            return value.as_array().is_some();
+        }
+        let inner = match value {
+            toml::de::DeValue::Array(items) => items.last().and_then(|t| t.get_ref().as_table()),
+            other => other.as_table(),
+        };
+        match inner {
+            Some(inner) => table = inner,
+            None => return false,
+        }
+    }
+    true
+}
+
 /// `field` or, for one of its points, `field[i]`.
 pub(super) fn indexed(field: &str, point: Option<usize>) -> String {
     match point {
         Some(i) => format!("{field}[{i}]"),
         None => field.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(text: &str, needle: &str, nth: usize) -> Option<String> {
+        let start = text.match_indices(needle).nth(nth).unwrap().0;
+        duplicate_path(text, &(start..start + needle.len()))
+    }
+
+    #[test]
+    fn a_duplicate_is_named_by_its_dotted_path() {
+        let text = "name = \"x\"\n[battery]\nsoc_min = 0.3\nsoc_min = 0.4\n[battery.cell]\na = 1\n[battery.cell]\n";
+        assert_eq!(at(text, "soc_min", 1).as_deref(), Some("battery.soc_min"));
+        assert_eq!(at(text, "cell", 1).as_deref(), Some("battery.cell"));
+        let text = "name = 1\nname = 2\n";
+        assert_eq!(at(text, "name", 1).as_deref(), Some("name"));
+        let text = "[[axes]]\nfield = \"a\"\n[[axes]]\nfield = \"b\"\nfield = \"c\"\n";
+        assert_eq!(at(text, "field", 2).as_deref(), Some("axes[1].field"));
+        let text = "[ecms . \"hysteresis\"]\ns_low = 1\n\"s_low\" = 2\n";
+        assert_eq!(
+            at(text, "\"s_low\"", 0).as_deref(),
+            Some("ecms.hysteresis.s_low")
+        );
     }
 }

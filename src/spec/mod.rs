@@ -32,8 +32,9 @@ use std::path::Path;
 
 pub use error::{SpecError, show};
 
+use crate::quote::quoted;
 use crate::vehicle::Vehicle;
-use error::shorten_numbers;
+use error::{shorten_numbers, shorten_quotes};
 use locate::Ctx;
 use schema::{SPolicySpec, SpecFile};
 
@@ -86,10 +87,21 @@ pub fn parse(path: &Path, text: &str) -> Result<Vehicle, SpecError> {
 /// A parser error at the field that holds it; at `ecms.s_policy`, the policies there are; at a
 /// yes-or-no field (`battery.grid_chargeable`), the two values there are.
 fn parser_error(ctx: &Ctx, e: &toml::de::Error) -> SpecError {
-    let field = e.span().map(|s| ctx.path_at(s.start)).unwrap_or_default();
-    let message = if field == "ecms.s_policy" {
+    let duplicate = duplicate(ctx.text, e);
+    let field = match (&duplicate, e.span()) {
+        (Some((field, _)), _) => field.clone(),
+        (None, Some(s)) => ctx.path_at(s.start),
+        (None, None) => String::new(),
+    };
+    let message = if let Some((_, message)) = duplicate {
+        message
+    } else if field == "ecms.s_policy" {
         match ctx.value(&field).and_then(|v| v.get_ref().as_str()) {
-            Some(name) => format!("unknown policy `{name}`: valid are {}", SPolicySpec::NAMES),
+            Some(name) => format!(
+                "unknown policy `{}`: valid are {}",
+                quoted(name),
+                SPolicySpec::NAMES
+            ),
             None => format!(
                 "a policy is named by a string: valid are {}",
                 SPolicySpec::NAMES
@@ -103,11 +115,36 @@ fn parser_error(ctx: &Ctx, e: &toml::de::Error) -> SpecError {
     } else {
         shorten_numbers(e.message().trim())
     };
+    let message = shorten_quotes(&message);
     SpecError {
         file: ctx.file.to_path_buf(),
         text: ctx.text.to_string(),
-        field,
+        field: quoted(&field),
         span: e.span(),
         message,
+    }
+}
+
+/// For a TOML parser error that a key or table is given twice (in a spec, a plan, a curve file):
+/// the dotted path of the second, and the message that names it.
+pub fn duplicate(text: &str, e: &toml::de::Error) -> Option<(String, String)> {
+    if !e.message().trim().starts_with("duplicate key") {
+        return None;
+    }
+    let field = e
+        .span()
+        .and_then(|s| locate::duplicate_path(text, &s))
+        .unwrap_or_default();
+    let message = duplicate_message(&field);
+    Some((quoted(&field), message))
+}
+
+/// What a key or table given twice is told (after its dotted path, which the error names as
+/// its field).
+fn duplicate_message(field: &str) -> String {
+    if field.is_empty() {
+        "duplicate key: give each key and each table once".to_string()
+    } else {
+        "given twice: give each key and each table once".to_string()
     }
 }

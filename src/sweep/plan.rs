@@ -232,8 +232,11 @@ pub fn parse(path: &Path, text: &str) -> Result<Plan, SpecError> {
     let err = |span: Range<usize>, field: &str, message: String| {
         plan_error(path, text, Some(span), field, message)
     };
-    let file: PlanFile = toml::from_str(text)
-        .map_err(|e| plan_error(path, text, e.span(), "", e.message().trim().to_string()))?;
+    let file: PlanFile = toml::from_str(text).map_err(|e| {
+        let (field, message) = crate::spec::duplicate(text, &e)
+            .unwrap_or_else(|| (String::new(), e.message().trim().to_string()));
+        plan_error(path, text, e.span(), &field, message)
+    })?;
 
     let name = file.name.get_ref().clone();
     if name.is_empty()
@@ -245,7 +248,8 @@ pub fn parse(path: &Path, text: &str) -> Result<Plan, SpecError> {
             file.name.span(),
             "name",
             format!(
-                "`{name}` is not a plan name: use letters, digits, `_` and `-` (it names the out dir)"
+                "`{}` is not a plan name: use letters, digits, `_` and `-` (it names the out dir)",
+                crate::quote::quoted(&name)
             ),
         ));
     }

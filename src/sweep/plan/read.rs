@@ -11,6 +11,7 @@ use super::{
     PlanUtilityFactor, PlanVehicle, RangeSpec, plan_error,
 };
 use crate::cycle::Cycle;
+use crate::quote::quoted;
 use crate::report::fingerprint;
 use crate::spec::SpecError;
 use crate::sweep::evaluate::Evaluation;
@@ -55,7 +56,7 @@ pub(super) fn plan_vehicles(
             return Err(err(
                 v.span(),
                 "vehicles",
-                format!("`{label}` is listed twice"),
+                format!("`{}` is listed twice", quoted(&label)),
             ));
         }
         vehicles.push(PlanVehicle {
@@ -105,7 +106,7 @@ pub(super) fn plan_cycles(
             return Err(err(
                 c.span(),
                 "cycles",
-                format!("`{label}` is listed twice"),
+                format!("`{}` is listed twice", quoted(&label)),
             ));
         }
         cycles.push(PlanCycle {
@@ -167,7 +168,10 @@ pub(super) fn plan_utility_factors(
             (curve, format!("builtin:{label}"))
         };
         if curves.iter().any(|o| o.label == label) {
-            return Err(err(u.span(), format!("`{label}` is listed twice")));
+            return Err(err(
+                u.span(),
+                format!("`{}` is listed twice", quoted(&label)),
+            ));
         }
         curves.push(PlanUtilityFactor {
             label,
@@ -199,7 +203,8 @@ pub(super) fn objectives(
                 spec.column.span(),
                 &format!("objectives[{i}].column"),
                 format!(
-                    "`{column}` is not a column of the `{}` evaluation ({}) nor an axis field",
+                    "`{}` is not a column of the `{}` evaluation ({}) nor an axis field",
+                    quoted(&column),
                     evaluation.name(),
                     columns.join(", ")
                 ),
@@ -211,7 +216,7 @@ pub(super) fn objectives(
                 &format!("objectives[{i}].goal"),
                 format!(
                     "`{}` is not a goal: use \"minimise\" or \"maximise\"",
-                    spec.goal.get_ref()
+                    quoted(spec.goal.get_ref())
                 ),
             )
         })?;
@@ -219,7 +224,7 @@ pub(super) fn objectives(
             return Err(err(
                 spec.column.span(),
                 &format!("objectives[{i}].column"),
-                format!("`{column}` is named twice"),
+                format!("`{}` is named twice", quoted(&column)),
             ));
         }
         objectives.push(Objective { column, goal });

@@ -2,6 +2,7 @@
 //! number checked and an error naming file, line and field.
 
 use super::*;
+use crate::quote::quoted;
 
 pub(super) fn line_of(text: &str, offset: usize) -> usize {
     text[..offset.min(text.len())].matches('\n').count() + 1
@@ -24,11 +25,9 @@ pub(super) fn shape_from_toml(file: &str, text: &str) -> Result<Shape, UfError> 
         message,
     };
     let parsed: CurveFile = toml::from_str(text).map_err(|e| {
-        err(
-            e.span().map(|s| line_of(text, s.start)),
-            "",
-            e.message().to_string(),
-        )
+        let (field, message) = crate::spec::duplicate(text, &e)
+            .unwrap_or_else(|| (String::new(), e.message().to_string()));
+        err(e.span().map(|s| line_of(text, s.start)), &field, message)
     })?;
     let located = |v: Vec<toml::Spanned<f64>>| -> Vec<Located<f64>> {
         v.into_iter()
@@ -232,7 +231,7 @@ pub(super) fn table_from_csv(file: &str, text: &str) -> Result<Shape, UfError> {
             header_line,
             format!(
                 "the header is `{}`: expected `distance_km,utility_factor`",
-                headers.iter().collect::<Vec<_>>().join(",")
+                quoted(&headers.iter().collect::<Vec<_>>().join(","))
             ),
         ));
     }
@@ -251,7 +250,7 @@ pub(super) fn table_from_csv(file: &str, text: &str) -> Result<Shape, UfError> {
                 file: file.into(),
                 line,
                 field: name.into(),
-                message: format!("`{raw}` is not a number"),
+                message: format!("`{}` is not a number", quoted(raw)),
             })
         };
         points.push((

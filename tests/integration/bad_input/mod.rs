@@ -8,6 +8,7 @@
 mod cycles;
 mod flags;
 mod infeasible;
+mod quoting;
 mod spec_body;
 mod spec_electric_drive;
 mod spec_engine;
