@@ -5,7 +5,7 @@ use super::bounds::{
     C_RATE, CELL_CAPACITY_AH, CELL_RESISTANCE_MOHM, CELL_VOLTAGE_V, CELLS_IN_PARALLEL,
     CELLS_IN_SERIES, OCV_BETA, PACK_CAPACITY_KWH, PACK_VOLTAGE_V, SOC_MIN, SPECIFIC_ENERGY_WH_KG,
 };
-use super::error::SpecError;
+use super::error::{SpecError, show};
 use super::locate::Ctx;
 use super::schema::BatterySpec;
 use crate::powertrain::battery::{Battery, Cell};
@@ -35,6 +35,15 @@ pub(super) fn build(c: &Ctx, b: &BatterySpec) -> Result<Battery, SpecError> {
             CELL_RESISTANCE_MOHM,
         )? * 1e-3,
     };
+    c.check(
+        cell.nominal_voltage_v < cell.full_voltage_v,
+        &f("nominal_voltage_v"),
+        cell.nominal_voltage_v,
+        &format!(
+            "below battery.cell.full_voltage_v ({} V), eq. 6's open-circuit voltage when full: the nominal voltage is that of a part-charged cell",
+            show(cell.full_voltage_v)
+        ),
+    )?;
     let (series, parallel) = match (
         b.cells_in_series,
         b.cells_in_parallel,
@@ -44,6 +53,7 @@ pub(super) fn build(c: &Ctx, b: &BatterySpec) -> Result<Battery, SpecError> {
         (Some(s), Some(p), None, None) => {
             let series = c.whole("battery.cells_in_series", s, CELLS_IN_SERIES)?;
             let parallel = c.range("battery.cells_in_parallel", p, CELLS_IN_PARALLEL)?;
+            check_series_pack(c, &cell, series, parallel)?;
             (series as u32, parallel)
         }
         (None, None, Some(v), Some(e)) => {
@@ -84,4 +94,27 @@ pub(super) fn build(c: &Ctx, b: &BatterySpec) -> Result<Battery, SpecError> {
             SPECIFIC_ENERGY_WH_KG,
         )?,
     })
+}
+
+/// A pack given as cells in series and in parallel must have the voltage and the energy of a
+/// pack given by them (`pack_voltage_v`, `pack_capacity_kwh`): its ranges hold either way.
+fn check_series_pack(c: &Ctx, cell: &Cell, series: f64, parallel: f64) -> Result<(), SpecError> {
+    let voltage_v = series * cell.nominal_voltage_v;
+    c.check(
+        PACK_VOLTAGE_V.contains(voltage_v),
+        "battery.cells_in_series",
+        series,
+        &format!(
+            "such that the pack's nominal voltage, cells_in_series x battery.cell.nominal_voltage_v = {voltage_v:.2} V, lies {PACK_VOLTAGE_V}"
+        ),
+    )?;
+    let energy_kwh = voltage_v * parallel * cell.capacity_ah / 1e3;
+    c.check(
+        PACK_CAPACITY_KWH.contains(energy_kwh),
+        "battery.cells_in_parallel",
+        parallel,
+        &format!(
+            "such that the pack's energy, cells_in_series x cells_in_parallel x battery.cell.nominal_voltage_v x battery.cell.capacity_ah = {energy_kwh:.4} kWh, lies {PACK_CAPACITY_KWH}"
+        ),
+    )
 }

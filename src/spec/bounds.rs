@@ -234,6 +234,11 @@ pub(super) const CO2_G_L: Bounds = Bounds::closed(
     "hydrogen 0, petrol 2330, diesel 2640, heavy fuel oil 3100",
 );
 
+/// The largest share of the fuel's energy an engine turns into work at the shaft: the best
+/// engines reach 0.3-0.5 (large two-stroke diesels 0.55); a fuel map beyond it with its
+/// heating value is an error of units or of the heating value.
+pub(super) const MAX_BRAKE_EFFICIENCY: f64 = 0.6;
+
 // [motor], [motor.losses]
 pub(super) const MOTOR_TORQUE_NM: Bounds = Bounds::closed(
     1.0,

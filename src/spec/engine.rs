@@ -62,7 +62,6 @@ pub(super) fn build(c: &Ctx, e: &EngineSpec) -> Result<Engine, SpecError> {
         idle_rpm,
         &format!("below the top of the full-load curve ({last_rpm} rpm)"),
     )?;
-    let fuel_map = fuel_map::build(c, &e.fuel_map)?.scaled(scale, scale);
     let f = &e.fuel;
     let fuel = Fuel {
         density_kg_l: c.range(
@@ -77,6 +76,8 @@ pub(super) fn build(c: &Ctx, e: &EngineSpec) -> Result<Engine, SpecError> {
         )? * 1e6,
         co2_g_l: c.range("engine.fuel.co2_g_l", f.co2_g_l, CO2_G_L)?,
     };
+    let fuel_map =
+        fuel_map::build(c, &e.fuel_map, fuel.lower_heating_value_j_kg)?.scaled(scale, scale);
     Ok(Engine {
         idle_speed_rad_s: idle_rpm * RPM_TO_RAD_S,
         full_load_nm: full_load,

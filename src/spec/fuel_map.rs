@@ -5,7 +5,9 @@
 use std::ops::Range;
 use std::path::PathBuf;
 
-use super::bounds::{ENGINE_SPEED_RPM, FUEL_FLOW_G_S, MAP_TORQUE_NM, axis_fault, out_of_range};
+use super::bounds::{
+    ENGINE_SPEED_RPM, FUEL_FLOW_G_S, MAP_TORQUE_NM, MAX_BRAKE_EFFICIENCY, axis_fault, out_of_range,
+};
 use super::error::{SpecError, show};
 use super::fuel_map_csv;
 use super::locate::{Ctx, indexed};
@@ -107,8 +109,14 @@ impl MapInput {
 }
 
 /// The fuel map (g/s by rad/s and N m): every axis point and flow in its range, the axes
-/// strictly increasing, one row per speed and one flow per torque.
-pub(super) fn build(c: &Ctx, m: &FuelMapSpec) -> Result<Table2, SpecError> {
+/// strictly increasing, one row per speed and one flow per torque, and at every positive
+/// torque a flow that the fuel's lower heating value (J/kg) makes possible: at most
+/// [`MAX_BRAKE_EFFICIENCY`] of its energy turned into work.
+pub(super) fn build(
+    c: &Ctx,
+    m: &FuelMapSpec,
+    lower_heating_value_j_kg: f64,
+) -> Result<Table2, SpecError> {
     let map = match (&m.csv, &m.speed_rpm, &m.torque_nm, &m.fuel_g_s) {
         (Some(csv), None, None, None) => fuel_map_csv::read(c, csv)?,
         (None, Some(s), Some(t), Some(f)) => MapInput {
@@ -157,7 +165,50 @@ pub(super) fn build(c: &Ctx, m: &FuelMapSpec) -> Result<Table2, SpecError> {
             }
         }
     }
+    check_efficiency(c, &map, lower_heating_value_j_kg)?;
     let speeds_rad_s = map.speed_rpm.iter().map(|r| r * RPM_TO_RAD_S).collect();
     Table2::new(speeds_rad_s, map.torque_nm.clone(), &map.rows)
         .map_err(|e| c.err("engine.fuel_map", e.to_string()))
+}
+
+/// Every flow at a positive torque must burn at least the fuel the work needs at
+/// [`MAX_BRAKE_EFFICIENCY`] with `engine.fuel.lower_heating_value_mj_kg`.
+fn check_efficiency(
+    c: &Ctx,
+    map: &MapInput,
+    lower_heating_value_j_kg: f64,
+) -> Result<(), SpecError> {
+    for (i, row) in map.rows.iter().enumerate() {
+        let speed_rad_s = map.speed_rpm[i] * RPM_TO_RAD_S;
+        for (j, &flow) in row.iter().enumerate() {
+            let work_w = map.torque_nm[j] * speed_rad_s;
+            if work_w <= 0.0 {
+                continue;
+            }
+            let least_g_s = work_w / (MAX_BRAKE_EFFICIENCY * lower_heating_value_j_kg) * 1e3;
+            if flow < least_g_s {
+                let efficiency = if flow > 0.0 {
+                    format!(
+                        "{:.0} % of the fuel's energy",
+                        work_w / (flow * 1e-3 * lower_heating_value_j_kg) * 100.0
+                    )
+                } else {
+                    "work from no fuel".to_string()
+                };
+                return Err(map.err(
+                    c,
+                    MapPart::Value(i, j),
+                    format!(
+                        "{} g/s gives {} N m at {} rpm, {efficiency} with engine.fuel.lower_heating_value_mj_kg = {} MJ/kg: must be at least {least_g_s:.4} g/s (no engine turns more than {:.0} % of its fuel's energy into work; are the flows in g/s, the heating value in MJ/kg?)",
+                        show(flow),
+                        show(map.torque_nm[j]),
+                        show(map.speed_rpm[i]),
+                        show(lower_heating_value_j_kg / 1e6),
+                        MAX_BRAKE_EFFICIENCY * 100.0
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
 }

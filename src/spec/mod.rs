@@ -20,6 +20,7 @@ mod bounds;
 mod ecms;
 mod engine;
 mod error;
+mod feasibility;
 mod fuel_map;
 mod fuel_map_csv;
 mod locate;

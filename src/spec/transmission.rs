@@ -4,18 +4,21 @@ use super::bounds::{
     FINAL_DRIVE_EFFICIENCY, FINAL_DRIVE_RATIO, GEAR_EFFICIENCY, GEAR_RATIO, LOCKUP_SPEED_RPM,
     SHIFT_SPEED_RPM, TORQUE_RESERVE,
 };
-use super::error::SpecError;
+use super::error::{SpecError, show};
 use super::locate::Ctx;
 use super::schema::TransmissionSpec;
 use crate::powertrain::RPM_TO_RAD_S;
 use crate::powertrain::engine::Engine;
 use crate::powertrain::transmission::{ShiftRule, Transmission};
 
-/// The gearbox, its ratios decreasing and its shift window inside the engine's speeds.
+/// The gearbox, its ratios decreasing and its shift window inside the engine's speeds: above
+/// idle and covered by the full-load curve, the motoring curve and the fuel map (whose speeds
+/// `fuel_map_field` names: the CSV file or the inline axis).
 pub(super) fn build(
     c: &Ctx,
     t: &TransmissionSpec,
     engine: &Engine,
+    fuel_map_field: &str,
 ) -> Result<Transmission, SpecError> {
     if t.gear_ratios.is_empty() {
         return Err(c.err(
@@ -86,6 +89,7 @@ pub(super) fn build(
         max,
         &format!("at most the engine's highest full-load speed ({engine_max_rpm:.1} rpm)"),
     )?;
+    covers_shift_window(c, engine, (min, max), fuel_map_field)?;
     let torque_reserve = c.range(
         "transmission.shift.torque_reserve",
         t.shift.torque_reserve,
@@ -116,4 +120,72 @@ pub(super) fn build(
         },
         lockup_speed_rad_s: lockup * RPM_TO_RAD_S,
     })
+}
+
+/// The engine runs loaded in a locked gear from `shift.min_speed_rpm` to `shift.max_speed_rpm`:
+/// not below idle, and inside the speeds its full-load curve, motoring curve and fuel map give
+/// (outside them a table holds its end value, which is no data).
+fn covers_shift_window(
+    c: &Ctx,
+    engine: &Engine,
+    (min_rpm, max_rpm): (f64, f64),
+    fuel_map_field: &str,
+) -> Result<(), SpecError> {
+    let min_field = "transmission.shift.min_speed_rpm";
+    // An axis's ends in rpm as written (the round trip through rad/s rounded off).
+    let to_rpm = |w: &f64| (w / RPM_TO_RAD_S * 1e6).round() / 1e6;
+    let rpm = |axis: &[f64]| {
+        (
+            axis.first().map_or(0.0, to_rpm),
+            axis.last().map_or(0.0, to_rpm),
+        )
+    };
+    let idle_rpm = engine.idle_speed_rad_s / RPM_TO_RAD_S;
+    c.check(
+        min_rpm >= idle_rpm,
+        min_field,
+        min_rpm,
+        &format!(
+            "at least engine.idle_speed_rpm ({} rpm): a locked gear below idle stalls the engine",
+            show(idle_rpm)
+        ),
+    )?;
+    let (full_load_from, _) = rpm(engine.full_load_nm.x());
+    c.check(
+        min_rpm >= full_load_from - 1e-9,
+        min_field,
+        min_rpm,
+        &format!(
+            "at least the first speed of engine.full_load.speed_rpm ({} rpm): below it the full load is not given",
+            show(full_load_from)
+        ),
+    )?;
+    let window = format!(
+        "the shift window of transmission.shift, {} to {} rpm",
+        show(min_rpm),
+        show(max_rpm)
+    );
+    for (field, (from, to)) in [
+        ("engine.motoring.speed_rpm", rpm(engine.motoring_nm.x())),
+        (fuel_map_field, rpm(engine.fuel_map_g_s.x())),
+    ] {
+        if from > min_rpm + 1e-9 || to < max_rpm - 1e-9 {
+            let what = if field.ends_with(".csv") {
+                "the fuel map's speeds"
+            } else {
+                "the speeds"
+            };
+            return Err(c.err(
+                field,
+                format!(
+                    "{what} ({} to {} rpm) do not cover {window}: give speeds from at most {} rpm to at least {} rpm",
+                    show(from),
+                    show(to),
+                    show(min_rpm),
+                    show(max_rpm)
+                ),
+            ));
+        }
+    }
+    Ok(())
 }

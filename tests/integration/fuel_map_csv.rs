@@ -336,6 +336,7 @@ fn every_hostile_number_of_a_csv_map_is_refused_at_its_cell_or_runs_clean() {
     }
     eprintln!("CSV map catalogue: {refused} refused, {accepted} accepted");
     assert!(problems.is_empty(), "{}", problems.join("\n"));
-    // 0 and 1e-308 are fuel flows (9 each), -1 and the tiny values torques, 0 a first speed.
-    assert!(accepted >= 18, "{accepted} accepted");
+    // 0, -1 and 1e-308 are first torques, 0 is a first speed; a flow of 0 or 1e-308 at a
+    // positive torque is work from (almost) no fuel, refused at its cell.
+    assert_eq!(accepted, 5, "{accepted} accepted");
 }

@@ -10,6 +10,7 @@ mod flags;
 mod infeasible;
 mod quoting;
 mod spec_body;
+mod spec_consistency;
 mod spec_electric_drive;
 mod spec_engine;
 mod spec_file;
