@@ -67,6 +67,38 @@ pub fn quoted(text: &str) -> String {
     cut
 }
 
+/// A parser message with every quoted part of the input (in backticks, or in double quotes
+/// with backslash escapes) escaped and cut to 120 characters: serde quotes an unknown key or a
+/// string value in full, however long.
+pub fn shorten_quotes(message: &str) -> String {
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message;
+    while let Some(open) = rest.find(['`', '"']) {
+        let delimiter = rest[open..].chars().next().unwrap_or('`');
+        let inner_start = open + 1;
+        // The closing delimiter, past escaped characters inside double quotes.
+        let mut close = None;
+        let mut escaped = false;
+        for (i, c) in rest[inner_start..].char_indices() {
+            if escaped {
+                escaped = false;
+            } else if c == '\\' && delimiter == '"' {
+                escaped = true;
+            } else if c == delimiter {
+                close = Some(inner_start + i);
+                break;
+            }
+        }
+        let Some(close) = close else { break };
+        out.push_str(&rest[..inner_start]);
+        out.push_str(&quoted(&rest[inner_start..close]));
+        out.push(delimiter);
+        rest = &rest[close + 1..];
+    }
+    out.push_str(rest);
+    out
+}
+
 /// The line of a file that holds a span, as an error shows it.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct LineExcerpt {
@@ -181,6 +213,32 @@ mod tests {
         assert!(q.ends_with("..."));
         // Escapes count as what they show.
         assert_eq!(quoted(&"\0".repeat(100)).chars().count(), MAX_QUOTE_CHARS);
+    }
+
+    #[test]
+    fn parser_messages_quote_at_most_120_characters() {
+        let key = "k".repeat(1000);
+        let message = format!("unknown field `{key}`, expected `power_w`");
+        let short = shorten_quotes(&message);
+        assert_eq!(
+            short,
+            format!("unknown field `{}...`, expected `power_w`", "k".repeat(117))
+        );
+        assert_eq!(shorten_quotes("a `b\0` c `d"), "a `b\\0` c `d");
+        // serde's strings in double quotes, an escaped quote inside.
+        let value = format!(
+            "invalid type: string \"{}\\\"{}\", expected f64",
+            "x".repeat(60),
+            "y".repeat(90)
+        );
+        assert_eq!(
+            shorten_quotes(&value),
+            format!(
+                "invalid type: string \"{}\\\"{}...\", expected f64",
+                "x".repeat(60),
+                "y".repeat(55)
+            )
+        );
     }
 
     #[test]

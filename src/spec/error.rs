@@ -76,38 +76,6 @@ pub(super) fn shorten_numbers(message: &str) -> String {
     out
 }
 
-/// A parser message with every quoted part of the input (in backticks, or in double quotes
-/// with backslash escapes) escaped and cut to 120 characters: serde quotes an unknown key or a
-/// string value in full, however long.
-pub(crate) fn shorten_quotes(message: &str) -> String {
-    let mut out = String::with_capacity(message.len());
-    let mut rest = message;
-    while let Some(open) = rest.find(['`', '"']) {
-        let delimiter = rest[open..].chars().next().unwrap_or('`');
-        let inner_start = open + 1;
-        // The closing delimiter, past escaped characters inside double quotes.
-        let mut close = None;
-        let mut escaped = false;
-        for (i, c) in rest[inner_start..].char_indices() {
-            if escaped {
-                escaped = false;
-            } else if c == '\\' && delimiter == '"' {
-                escaped = true;
-            } else if c == delimiter {
-                close = Some(inner_start + i);
-                break;
-            }
-        }
-        let Some(close) = close else { break };
-        out.push_str(&rest[..inner_start]);
-        out.push_str(&crate::quote::quoted(&rest[inner_start..close]));
-        out.push(delimiter);
-        rest = &rest[close + 1..];
-    }
-    out.push_str(rest);
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -125,18 +93,6 @@ mod tests {
         assert_eq!(show(9_223_372_036_854_775_807.0), "9.223372036854776e18");
         assert_eq!(show(f64::NAN), "NaN");
         assert_eq!(show(f64::INFINITY), "inf");
-    }
-
-    #[test]
-    fn parser_messages_quote_at_most_120_characters() {
-        let key = "k".repeat(1000);
-        let message = format!("unknown field `{key}`, expected `power_w`");
-        let short = shorten_quotes(&message);
-        assert_eq!(
-            short,
-            format!("unknown field `{}...`, expected `power_w`", "k".repeat(117))
-        );
-        assert_eq!(shorten_quotes("a `b\0` c `d"), "a `b\\0` c `d");
     }
 
     #[test]

@@ -34,8 +34,9 @@ use std::path::Path;
 pub use error::{SpecError, show};
 
 use crate::quote::quoted;
+use crate::quote::shorten_quotes;
 use crate::vehicle::Vehicle;
-use error::{shorten_numbers, shorten_quotes};
+use error::shorten_numbers;
 use locate::Ctx;
 use schema::{SPolicySpec, SpecFile};
 

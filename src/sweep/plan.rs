@@ -233,8 +233,12 @@ pub fn parse(path: &Path, text: &str) -> Result<Plan, SpecError> {
         plan_error(path, text, Some(span), field, message)
     };
     let file: PlanFile = toml::from_str(text).map_err(|e| {
-        let (field, message) = crate::spec::duplicate(text, &e)
-            .unwrap_or_else(|| (String::new(), e.message().trim().to_string()));
+        let (field, message) = crate::spec::duplicate(text, &e).unwrap_or_else(|| {
+            (
+                String::new(),
+                crate::quote::shorten_quotes(e.message().trim()),
+            )
+        });
         plan_error(path, text, e.span(), &field, message)
     })?;
 

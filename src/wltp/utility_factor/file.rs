@@ -26,7 +26,7 @@ pub(super) fn shape_from_toml(file: &str, text: &str) -> Result<Shape, UfError> 
     };
     let parsed: CurveFile = toml::from_str(text).map_err(|e| {
         let (field, message) = crate::spec::duplicate(text, &e)
-            .unwrap_or_else(|| (String::new(), e.message().to_string()));
+            .unwrap_or_else(|| (String::new(), crate::quote::shorten_quotes(e.message())));
         err(e.span().map(|s| line_of(text, s.start)), &field, message)
     })?;
     let located = |v: Vec<toml::Spanned<f64>>| -> Vec<Located<f64>> {
