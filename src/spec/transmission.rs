@@ -108,6 +108,15 @@ pub(super) fn build(
         lockup,
         &format!("at least the engine idle speed ({idle_rpm} rpm)"),
     )?;
+    c.check(
+        lockup <= max,
+        lockup_field,
+        lockup,
+        &format!(
+            "at most transmission.shift.max_speed_rpm ({} rpm): above it no locked gear reaches the lock-up speed",
+            show(max)
+        ),
+    )?;
     Ok(Transmission {
         gear_ratios: t.gear_ratios.clone(),
         gear_efficiencies: t.gear_efficiencies.clone(),

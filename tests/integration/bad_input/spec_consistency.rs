@@ -97,6 +97,13 @@ fn every_pair_of_fields_that_must_agree_is_checked_at_its_field() {
             "transmission.torque_converter.lockup_speed_rpm",
             "at least the engine idle speed (800 rpm)",
         ),
+        (
+            "lockup_speed_rpm = 1300.0",
+            "lockup_speed_rpm = 4500.0",
+            At::InReplacement("4500.0"),
+            "transmission.torque_converter.lockup_speed_rpm",
+            "at most transmission.shift.max_speed_rpm (4000 rpm)",
+        ),
         // Gear ratios from first gear down.
         (
             "gear_ratios = [4.55, 2.96,",
