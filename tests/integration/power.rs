@@ -196,11 +196,14 @@ fn a_sweep_point_that_cannot_validate_is_reported_not_fatal() {
     let failures = s["validation_failures"].as_array().unwrap();
     assert_eq!(failures.len(), 1);
     assert_eq!(failures[0]["max_power_kw"].as_float(), Some(200.0));
+    let reason = failures[0]["reason"].as_str().unwrap();
+    assert!(reason.contains("U^2 < 4 R P / eta"), "{reason}");
+    // What would do, in finite numbers: eta U^2 / 4R = 0.808 x 48.1^2 / 0.04 = 46.7 kW; U =
+    // sqrt(4 R P / eta) = 99.5 V; R = eta U^2 / 4P = 2.34 mOhm.
     assert!(
-        failures[0]["reason"]
-            .as_str()
-            .unwrap()
-            .contains("U^2 < 4 R P / eta")
+        reason.contains("an EM of at most 46.7 kW, or the spec's pack at least 99.5 V")
+            && reason.contains("a pack resistance of at most 2.34 mOhm"),
+        "{reason}"
     );
     assert_eq!(s["validation"].as_array().unwrap().len(), 2);
 }

@@ -25,10 +25,14 @@ pub struct Design {
     pub pack: PackDesign,
 }
 
-/// Why a design cannot be built.
+/// Why a design cannot be built: with the EM power, the pack voltage and the resistance that
+/// would do, each with the others as they are (eq. 15 needs U^2 >= 4 R P / eta).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error(
-    "a {power_kw:.1} kW EM needs more than the {voltage_v:.1} V, {resistance_mohm:.1} mOhm battery can give at efficiency {efficiency:.3} (U^2 < 4 R P / eta in eq. 15)"
+    "a {power_kw:.1} kW EM needs more than the {voltage_v:.1} V, {resistance_mohm:.1} mOhm battery can give at efficiency {efficiency:.3} (U^2 < 4 R P / eta in eq. 15): an EM of at most {:.1} kW, or the spec's pack at least {:.1} V (battery.cells_in_series or battery.pack_voltage_v) or a pack resistance of at most {:.2} mOhm (battery.cell.discharge_resistance_mohm x cells_in_series / cells_in_parallel)",
+    .efficiency * .voltage_v.powi(2) / (4.0 * .resistance_mohm * 1e-3) / 1e3,
+    (4.0 * .resistance_mohm * 1e-3 * .power_kw * 1e3 / .efficiency).sqrt(),
+    .efficiency * .voltage_v.powi(2) / (4.0 * .power_kw * 1e3) * 1e3
 )]
 pub struct TooWeak {
     pub power_kw: f64,
