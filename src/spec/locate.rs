@@ -150,7 +150,16 @@ pub(crate) fn duplicate_path(text: &str, span: &Range<usize>) -> Option<String> 
         return Some(header);
     }
     let key = text.get(span.clone())?;
-    let key = dotted(key)?;
+    let mut key = dotted(key)?;
+    // A key inside an inline table (`range = { from = 1, from = 2 }`) is under that table's key.
+    let before = &text[line_start..start];
+    if let Some(brace) = before.rfind('{')
+        && !before[brace..].contains('}')
+        && let Some(outer) = before[..brace].trim_end().strip_suffix('=')
+    {
+        let outer = outer.rsplit([',', '{']).next().unwrap_or(outer);
+        key = format!("{}.{key}", dotted(outer)?);
+    }
     let (doc, _) = toml::de::DeTable::parse_recoverable(text);
     let table = table_before(text, doc.get_ref(), line_start).unwrap_or_default();
     Some(if table.is_empty() {
@@ -257,6 +266,8 @@ mod tests {
         assert_eq!(at(text, "name", 1).as_deref(), Some("name"));
         let text = "[[axes]]\nfield = \"a\"\n[[axes]]\nfield = \"b\"\nfield = \"c\"\n";
         assert_eq!(at(text, "field", 2).as_deref(), Some("axes[1].field"));
+        let text = "[[axes]]\nrange = { from = 1.0, from = 2.0 }\n";
+        assert_eq!(at(text, "from", 1).as_deref(), Some("axes[0].range.from"));
         let text = "[ecms . \"hysteresis\"]\ns_low = 1\n\"s_low\" = 2\n";
         assert_eq!(
             at(text, "\"s_low\"", 0).as_deref(),
