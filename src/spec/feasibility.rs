@@ -30,7 +30,7 @@ pub(super) fn check_battery_can_drive_motor(
     let p_max_w = b.max_power_w(ocv);
     if p_w > p_max_w {
         let em_at_most_kw = (p_max_w - aux_w) / (p_w - aux_w) * m.peak_power_w() / 1e3;
-        return Err(too_weak(c, b, spec, (p_w, p_max_w), em_at_most_kw));
+        return Err(too_weak(c, b, spec, (p_w, aux_w, p_max_w), em_at_most_kw));
     }
     // The auxiliaries and the idling machine at its highest speed draw on the battery whatever
     // the controller decides: the discharge limit must carry them. Their power is below the
@@ -63,7 +63,8 @@ pub(super) fn check_battery_can_drive_motor(
     Ok(())
 }
 
-/// The refusal of a pack that cannot give `p_w` at `soc_min` (it gives `p_max_w`). The pack's
+/// The refusal of a pack that cannot give `p_w` (of which `aux_w` the auxiliaries') at
+/// `soc_min` (it gives `p_max_w`). The pack's
 /// V^2 / 4R grows with its count of cells at a given cell, so the pack's size is blamed (its
 /// capacity, or its cells in parallel), with the cell's resistance and a smaller EM (rated at
 /// most `em_at_most_kw`, where positive) as the other remedies; unless the cell gives less than
@@ -72,7 +73,7 @@ fn too_weak(
     c: &Ctx,
     b: &Battery,
     spec: &BatterySpec,
-    (p_w, p_max_w): (f64, f64),
+    (p_w, aux_w, p_max_w): (f64, f64, f64),
     em_at_most_kw: f64,
 ) -> SpecError {
     let factor = p_w / p_max_w;
@@ -82,8 +83,9 @@ fn too_weak(
     let per_h = cell_power_w / (cell.nominal_voltage_v * cell.capacity_ah);
     let r_most_mohm = cell.discharge_resistance_ohm * 1e3 / factor;
     let gives = format!(
-        "the battery cannot power its EM: the EM's rated point and the auxiliaries need {:.1} kW, but at soc_min the pack gives at most V^2/4R = {:.1} kW",
+        "the battery cannot power its EM: the EM's rated point and the auxiliaries need {:.1} kW ({:.1} kW the auxiliaries), but at soc_min the pack gives at most V^2/4R = {:.1} kW",
         p_w / 1e3,
+        aux_w / 1e3,
         p_max_w / 1e3
     );
     let mut resistance = format!("cells of at most {r_most_mohm:.3} mOhm");
