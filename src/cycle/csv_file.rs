@@ -4,6 +4,7 @@ use super::{
     Cycle, CycleError, MAX_DURATION_S, MAX_PHASES, MAX_SAMPLES, MAX_SPEED_KMH, MAX_TIME_STEP_S,
     Phase,
 };
+use crate::quote::quoted;
 use crate::spec::show;
 
 impl Cycle {
@@ -38,7 +39,8 @@ impl Cycle {
                 return Err(err(
                     hline,
                     format!(
-                        "column `{h}` appears twice (columns {} and {}): give each column once",
+                        "column `{}` appears twice (columns {} and {}): give each column once",
+                        quoted(h),
                         first + 1,
                         i + 1
                     ),
@@ -59,7 +61,8 @@ impl Cycle {
                     return Err(err(
                         hline,
                         format!(
-                            "unknown column `{other}`: valid columns are time_s, speed_kmh or speed_m_s, and phase"
+                            "unknown column `{}`: valid columns are time_s, speed_kmh or speed_m_s, and phase",
+                            quoted(other)
                         ),
                     ));
                 }
@@ -91,9 +94,12 @@ impl Cycle {
                 }
                 let v: f64 = raw
                     .parse()
-                    .map_err(|_| err(line, format!("{what} `{raw}` is not a number")))?;
+                    .map_err(|_| err(line, format!("{what} `{}` is not a number", quoted(raw))))?;
                 if !v.is_finite() {
-                    return Err(err(line, format!("{what} `{raw}` is not a finite number")));
+                    return Err(err(
+                        line,
+                        format!("{what} `{}` is not a finite number", quoted(raw)),
+                    ));
                 }
                 Ok(v)
             };

@@ -2,6 +2,7 @@
 //! number checked and an error naming file, line and field.
 
 use super::*;
+use crate::quote::quoted;
 use crate::spec::show;
 
 /// The 1-based line of a byte offset of a text, found by bisection over its line starts (a
@@ -42,10 +43,14 @@ pub(super) fn shape_from_toml(file: &str, text: &str) -> Result<Shape, UfError> 
     };
     let lines = Lines::of(text);
     let parsed: CurveFile = toml::from_str(text).map_err(|e| {
+        let (field, message) = crate::spec::duplicate(text, &e).map_or(
+            (None, crate::quote::shorten_quotes(e.message())),
+            |(f, m)| (Some(f), m),
+        );
         err(
             e.span().map(|s| lines.line(s.start)),
-            None,
-            e.message().to_string(),
+            field.as_deref(),
+            message,
         )
     })?;
     let located = |v: Vec<toml::Spanned<f64>>| -> Vec<Located<f64>> {
@@ -266,7 +271,7 @@ pub(super) fn table_from_csv(file: &str, text: &str) -> Result<Shape, UfError> {
             header_line,
             format!(
                 "the header is `{}`: expected `distance_km,utility_factor`",
-                headers.iter().collect::<Vec<_>>().join(",")
+                quoted(&headers.iter().collect::<Vec<_>>().join(","))
             ),
         ));
     }
@@ -285,7 +290,7 @@ pub(super) fn table_from_csv(file: &str, text: &str) -> Result<Shape, UfError> {
                 file: file.into(),
                 line,
                 field: Some(name.into()),
-                message: format!("`{raw}` is not a number"),
+                message: format!("`{}` is not a number", quoted(raw)),
             })
         };
         points.push((

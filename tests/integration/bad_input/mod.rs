@@ -10,7 +10,9 @@ mod flags;
 mod infeasible;
 #[cfg(unix)]
 mod input_files;
+mod quoting;
 mod spec_body;
+mod spec_consistency;
 mod spec_electric_drive;
 mod spec_engine;
 mod spec_file;
