@@ -1,7 +1,8 @@
 //! Input text as messages quote it: control characters escaped, so that a NUL, a doubled BOM
 //! or an ANSI escape in a spec, a cycle, a curve or a path shows as `\0`, `\u{feff}` or `\x1b`
 //! instead of acting on the terminal; and a quoted line cut to [`MAX_QUOTE_CHARS`] characters,
-//! so that a file named by mistake (a plan's path may point anywhere) shows at most that much.
+//! so that a file named by mistake (a plan's path may point anywhere) shows at most that much;
+//! and numbers as people write them ([`show`]: `1e308`, never 309 digits).
 
 use std::ops::Range;
 
@@ -185,6 +186,38 @@ fn floor_char_boundary(text: &str, mut i: usize) -> usize {
     i
 }
 
+/// A number as messages show it: as written for everyday magnitudes, in scientific notation
+/// when it is huge or tiny (`1e308`, not 309 digits).
+pub fn show(v: f64) -> String {
+    let magnitude = v.abs();
+    if magnitude.is_finite() && magnitude != 0.0 && !(1e-4..1e6).contains(&magnitude) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+/// A parser message with every number of more than 20 characters in scientific notation (serde
+/// writes `1e308` out in full).
+pub fn shorten_numbers(message: &str) -> String {
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message;
+    while let Some(start) = rest.find(|ch: char| ch.is_ascii_digit()) {
+        let end = rest[start..]
+            .find(|ch: char| !(ch.is_ascii_digit() || ch == '.'))
+            .map_or(rest.len(), |e| start + e);
+        let number = &rest[start..end];
+        out.push_str(&rest[..start]);
+        match number.parse::<f64>() {
+            Ok(v) if number.len() > 20 => out.push_str(&show(v)),
+            _ => out.push_str(number),
+        }
+        rest = &rest[end..];
+    }
+    out.push_str(rest);
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -269,5 +302,33 @@ mod tests {
         let e = line_excerpt(&line, &(2..3));
         assert!(e.text.starts_with("aa") && e.text.ends_with("..."));
         assert_eq!(e.text.chars().count(), MAX_QUOTE_CHARS);
+    }
+
+    #[test]
+    fn numbers_show_as_written_unless_huge_or_tiny() {
+        assert_eq!(show(1500.2), "1500.2");
+        assert_eq!(show(-0.013), "-0.013");
+        assert_eq!(show(0.0), "0");
+        assert_eq!(show(999_999.0), "999999");
+        assert_eq!(show(1e6), "1e6");
+        assert_eq!(show(1e308), "1e308");
+        assert_eq!(show(-1e308), "-1e308");
+        assert_eq!(show(1e-308), "1e-308");
+        assert_eq!(show(9_223_372_036_854_775_807.0), "9.223372036854776e18");
+        assert_eq!(show(f64::NAN), "NaN");
+        assert_eq!(show(f64::INFINITY), "inf");
+    }
+
+    #[test]
+    fn parser_messages_lose_their_309_digits() {
+        let digits = format!("1{}.0", "0".repeat(308));
+        let message = format!("invalid type: floating point `{digits}`, expected u32");
+        assert_eq!(
+            shorten_numbers(&message),
+            "invalid type: floating point `1e308`, expected u32"
+        );
+        // 20 characters or fewer stay as written, and so do the words around them.
+        let short = "integer `18446744073709551616` as i128, expected f64 at 12.5";
+        assert_eq!(shorten_numbers(short), short);
     }
 }

@@ -5,7 +5,7 @@ use super::{
     Phase,
 };
 use crate::quote::quoted;
-use crate::spec::show;
+use crate::quote::show;
 
 impl Cycle {
     /// Parses CSV text; `name` names the cycle and, in errors, the source.

@@ -1,7 +1,7 @@
 //! Range checks of a pipeline's parameters, made once when its params are checked, before any
 //! work starts. The messages name the command-line flags, the user's words for the parameters.
 
-use crate::spec::show;
+use crate::quote::show;
 
 /// A parameter out of its range (exit 2, invalid input).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

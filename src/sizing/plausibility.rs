@@ -2,7 +2,7 @@
 //! against the vehicle it is given: a warning beside the result, never a refusal (a study may go
 //! past the usual on purpose).
 
-use crate::spec::show;
+use crate::quote::show;
 
 /// The low-voltage limit of a pack, V: up to 60 V DC is touch-safe low voltage (UN ECE R100's
 /// 60 V DC boundary), the class of 48 V mild hybrids.

@@ -5,10 +5,11 @@ use super::bounds::{
     C_RATE, CELL_CAPACITY_AH, CELL_RESISTANCE_MOHM, CELL_VOLTAGE_V, CELLS_IN_PARALLEL,
     CELLS_IN_SERIES, OCV_BETA, PACK_CAPACITY_KWH, PACK_VOLTAGE_V, SOC_MIN, SPECIFIC_ENERGY_WH_KG,
 };
-use super::error::{SpecError, show};
+use super::error::SpecError;
 use super::locate::Ctx;
 use super::schema::BatterySpec;
 use crate::powertrain::battery::{Battery, Cell};
+use crate::quote::show;
 
 /// The pack from its cell, given as cells in series and parallel or as a voltage and a
 /// capacity.

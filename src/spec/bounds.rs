@@ -5,7 +5,7 @@
 //! error message. Ranges that depend on another field (soc_max above soc_min, a motor's maximum
 //! speed above its base speed, ...) are checked after these.
 
-use super::error::show;
+use crate::quote::show;
 
 /// A field's physical range, from `min` to `max` with both ends included unless marked open,
 /// and the reason for it (which the error message gives).

@@ -3,10 +3,11 @@
 //! C-rate, or the auxiliaries, for the current at idle. Every number in a refusal is finite
 //! (the machine's own losses are bounded first, in [`super::motor`]).
 
-use super::error::{SpecError, show};
+use super::error::SpecError;
 use super::locate::Ctx;
 use super::schema::BatterySpec;
 use crate::powertrain::battery::Battery;
+use crate::quote::show;
 use crate::vehicle::Vehicle;
 
 /// The least power a cell gives per watt-hour of its energy at its matched load (V^2 / 4R) at

@@ -8,11 +8,12 @@ use std::path::PathBuf;
 use super::bounds::{
     ENGINE_SPEED_RPM, FUEL_FLOW_G_S, MAP_TORQUE_NM, MAX_BRAKE_EFFICIENCY, axis_fault, out_of_range,
 };
-use super::error::{SpecError, show};
+use super::error::SpecError;
 use super::fuel_map_csv;
 use super::locate::{Ctx, indexed};
 use super::schema::FuelMapSpec;
 use crate::powertrain::RPM_TO_RAD_S;
+use crate::quote::show;
 use crate::table::Table2;
 
 /// A fuel map as written, in the file's units (rpm, N m, g/s), and where it is written.

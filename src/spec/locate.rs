@@ -6,7 +6,8 @@ use std::ops::Range;
 use std::path::Path;
 
 use super::bounds::{Bounds, out_of_range};
-use super::error::{SpecError, show};
+use super::error::SpecError;
+use crate::quote::show;
 
 /// The file being checked, to turn field paths into spans.
 pub(super) struct Ctx<'a> {

@@ -31,7 +31,8 @@ mod vehicle;
 
 use std::path::Path;
 
-pub use error::{SpecError, shorten_numbers, show};
+use crate::quote::{shorten_numbers, show};
+pub use error::SpecError;
 
 use crate::quote::quoted;
 use crate::quote::shorten_quotes;

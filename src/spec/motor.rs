@@ -1,11 +1,12 @@
 //! `[motor]` and `[motor.losses]`.
 
 use super::bounds::{LOSS_FRACTION, MOTOR_SPEED_RPM, MOTOR_TORQUE_NM};
-use super::error::{SpecError, show};
+use super::error::SpecError;
 use super::locate::Ctx;
 use super::schema::MotorSpec;
 use crate::powertrain::RPM_TO_RAD_S;
 use crate::powertrain::motor::{LossModel, Motor};
+use crate::quote::show;
 
 /// The electric machine, its continuous torque at most its peak, its top speed above its base
 /// speed, and its losses below its rated power (see [`check_losses`]).

@@ -4,12 +4,13 @@ use super::bounds::{
     FINAL_DRIVE_EFFICIENCY, FINAL_DRIVE_RATIO, GEAR_EFFICIENCY, GEAR_RATIO, LOCKUP_SPEED_RPM,
     SHIFT_SPEED_RPM, TORQUE_RESERVE,
 };
-use super::error::{SpecError, show};
+use super::error::SpecError;
 use super::locate::Ctx;
 use super::schema::TransmissionSpec;
 use crate::powertrain::RPM_TO_RAD_S;
 use crate::powertrain::engine::Engine;
 use crate::powertrain::transmission::{ShiftRule, Transmission};
+use crate::quote::show;
 
 /// The gearbox, its ratios decreasing and its shift window inside the engine's speeds: above
 /// idle and covered by the full-load curve, the motoring curve and the fuel map (whose speeds

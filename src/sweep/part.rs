@@ -54,7 +54,7 @@ pub fn read_part(dir: &Path) -> Result<Part, MergeError> {
             })
             .and_then(|l| l.split_once('='))
             .map_or("", |(k, _)| k.trim());
-        let message = crate::spec::shorten_numbers(e.message().trim());
+        let message = crate::quote::shorten_numbers(e.message().trim());
         bad(
             line,
             key,

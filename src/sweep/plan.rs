@@ -369,7 +369,7 @@ impl Plan {
                             format!(
                                 "`{}` = {} on {}: `{}`: {}",
                                 axis.field,
-                                crate::spec::show(value),
+                                crate::quote::show(value),
                                 self.vehicles[v].label,
                                 e.field,
                                 e.message

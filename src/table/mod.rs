@@ -16,7 +16,7 @@ pub enum TableError {
     TooShort(usize),
     #[error(
         "axis must be strictly increasing, but point {index} ({}) is not above the one before it",
-        crate::spec::show(*value)
+        crate::quote::show(*value)
     )]
     NotIncreasing { index: usize, value: f64 },
     #[error("value {index} is not a finite number")]

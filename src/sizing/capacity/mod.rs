@@ -217,7 +217,7 @@ impl<'a> Tests<'a> {
 
 /// A capacity that could not be evaluated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("the CD+CS test with a {} kWh battery: {source}", crate::spec::show(*capacity_kwh))]
+#[error("the CD+CS test with a {} kWh battery: {source}", crate::quote::show(*capacity_kwh))]
 pub struct CapacityError {
     pub capacity_kwh: f64,
     pub source: CdCsError,

@@ -12,6 +12,7 @@ use super::{
 };
 use crate::cycle::Cycle;
 use crate::powertrain::RPM_TO_RAD_S;
+use crate::quote::show;
 use crate::sim::TraceMiss;
 use crate::sizing::checks::{
     CURRENT_RANGE_A, MAX_EM_POWER_KW, MAX_EM_SPEED_RPM, MAX_RECOVERY_MAP_CELLS, MIN_EM_EFFICIENCY,
@@ -21,7 +22,6 @@ use crate::sizing::checks::{
 use crate::sizing::ice_only::ice_only_run;
 use crate::sizing::pack::PackDesign;
 use crate::sizing::plausibility::{current_warning, usual_peak_current_a};
-use crate::spec::show;
 use crate::vehicle::Vehicle;
 use crate::wltp::charge_sustaining::TuneError;
 

@@ -13,8 +13,9 @@ use super::{
 use crate::cycle::Cycle;
 use crate::input::{self, Kind};
 use crate::quote::quoted;
+use crate::quote::show;
 use crate::report::fingerprint;
-use crate::spec::{SpecError, show};
+use crate::spec::SpecError;
 use crate::sweep::evaluate::Evaluation;
 use crate::sweep::setting::numeric_field;
 use crate::wltp::utility_factor::UtilityFactor;

@@ -3,7 +3,7 @@
 
 use super::*;
 use crate::quote::quoted;
-use crate::spec::show;
+use crate::quote::show;
 
 /// The 1-based line of a byte offset of a text, found by bisection over its line starts (a
 /// count of the newlines before each offset made a table of many points quadratic: 100 000
