@@ -29,6 +29,13 @@ pub fn fnv1a64_hex(bytes: &[u8]) -> String {
     format!("{hash:016x}")
 }
 
+/// The fingerprint of an input file (a spec, a plan, a cycle, a curve) that summaries and sweep
+/// points record: `fnv1a64:` and its [`fnv1a64_hex`] (a prefix, so that it is never read as a
+/// number).
+pub fn fingerprint(bytes: &[u8]) -> String {
+    format!("fnv1a64:{}", fnv1a64_hex(bytes))
+}
+
 /// The XXH64 digest (seed 0) of `bytes`, as 16 lower-case hex digits.
 pub fn digest_hex(bytes: &[u8]) -> String {
     format!("{:016x}", xxh64(bytes))
@@ -118,6 +125,7 @@ mod tests {
     /// The published FNV-1a 64-bit test vectors.
     #[test]
     fn fnv1a64_test_vectors() {
+        assert_eq!(super::fingerprint(b""), "fnv1a64:cbf29ce484222325");
         assert_eq!(fnv1a64_hex(b""), "cbf29ce484222325");
         assert_eq!(fnv1a64_hex(b"a"), "af63dc4c8601ec8c");
         assert_eq!(fnv1a64_hex(b"foobar"), "85944171f73967e8");

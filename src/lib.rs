@@ -32,6 +32,7 @@ pub mod digest;
 pub mod ems;
 pub mod input;
 pub mod powertrain;
+pub mod precision;
 pub mod quote;
 pub mod report;
 pub mod sim;

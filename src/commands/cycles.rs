@@ -1,8 +1,8 @@
 //! `hevsize cycles`: the built-in drive cycles and their figures.
 
 use hevsize::cycle::Standard;
+use hevsize::precision::rounded_json;
 use hevsize::report::cycle_info::CycleInfo;
-use hevsize::report::precision::rounded_json;
 
 use super::{Failure, to_json};
 use crate::cli::CyclesArgs;

@@ -43,7 +43,7 @@ pub fn run(args: &MergeArgs) -> Result<(), Failure> {
     }
     let parts = dirs
         .iter()
-        .map(|d| read_part(d))
+        .map(|d| read_part(d, hevsize::report::MARKER))
         .collect::<Result<Vec<_>, _>>()?;
     let finished = merge(parts)?;
     let dir = args

@@ -14,8 +14,8 @@ mod failure;
 use std::path::{Path, PathBuf};
 
 use hevsize::cycle::Cycle;
+use hevsize::precision::rounded;
 use hevsize::report::OutDir;
-use hevsize::report::precision::rounded;
 use hevsize::vehicle::Vehicle;
 
 pub use failure::{Failure, error_json};
@@ -85,7 +85,7 @@ pub fn load(common: &CommonArgs) -> Result<Loaded, Failure> {
     let cycle = Cycle::load(&common.cycle)?;
     Ok(Loaded {
         vehicle,
-        fingerprint: hevsize::report::fingerprint(text.as_bytes()),
+        fingerprint: hevsize::digest::fingerprint(text.as_bytes()),
         cycle,
     })
 }
@@ -152,7 +152,7 @@ pub fn finish<T: serde::Serialize>(
 }
 
 /// Serialises a summary as TOML, its numbers written by the precision policy
-/// (`hevsize::report::precision`).
+/// (`hevsize::precision`).
 pub fn to_toml<T: serde::Serialize>(value: &T) -> String {
     hevsize::report::toml_text::to_text(rounded(value))
 }

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use hevsize::report::ReportError;
-use hevsize::report::sweep::{SUMMARY, text};
+use hevsize::report::sweep::{SUMMARY, front_figure, text};
 use hevsize::sweep::collect::Finished;
 use hevsize::sweep::shard::{FileDigest, MANIFEST, MAX_SHARD_POINTS, Manifest, POINTS, Shard};
 use hevsize::sweep::{plan, points};
@@ -169,7 +169,7 @@ pub fn write_report(
     let summary = &finished.summary;
     out.write(POINTS, &finished.points_csv)?;
     out.write(SUMMARY, to_toml(summary).as_bytes())?;
-    out.write(FIGURE, finished.figure.as_bytes())?;
+    out.write(FIGURE, front_figure(&finished.figure).as_bytes())?;
     let files = commit(out)?;
     if json {
         outln!("{}", report_json(summary));

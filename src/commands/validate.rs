@@ -2,7 +2,7 @@
 //! `--json`, as data.
 
 use hevsize::cycle::Cycle;
-use hevsize::report::precision::rounded_json;
+use hevsize::precision::rounded_json;
 use hevsize::report::validate::{text, understood};
 
 use super::{Failure, to_json};

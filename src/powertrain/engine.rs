@@ -25,18 +25,27 @@ impl Fuel {
         self.litres(fuel_g) * self.co2_g_l
     }
 
-    /// Fuel consumption over a distance, l/100 km.
+    /// Fuel consumption over a distance, l/100 km (0 over no distance: a standstill phase).
     pub fn l_per_100km(&self, fuel_g: f64, distance_km: f64) -> f64 {
-        100.0 * self.litres(fuel_g) / distance_km
+        100.0 * per_km(self.litres(fuel_g), distance_km)
     }
 
-    /// CO2 emission over a distance, g/km.
+    /// CO2 emission over a distance, g/km (0 over no distance).
     pub fn co2_g_per_km(&self, fuel_g: f64, distance_km: f64) -> f64 {
-        self.co2_g(fuel_g) / distance_km
+        per_km(self.co2_g(fuel_g), distance_km)
     }
 
     pub fn energy_j(&self, fuel_g: f64) -> f64 {
         fuel_g * 1e-3 * self.lower_heating_value_j_kg
+    }
+}
+
+/// A quantity per km of `distance_km`, 0 over no distance.
+pub fn per_km(value: f64, distance_km: f64) -> f64 {
+    if distance_km > 0.0 {
+        value / distance_km
+    } else {
+        0.0
     }
 }
 

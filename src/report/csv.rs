@@ -1,9 +1,9 @@
 //! The one CSV helper: serializable rows to CSV bytes, a header from the field names, every
-//! number written by the precision policy ([`super::precision`]).
+//! number written by the precision policy ([`crate::precision`]).
 
 use serde::Serialize;
 
-use super::precision::rounded;
+use crate::precision::rounded;
 
 /// Rows as CSV bytes; every row must have the same fields (no `None`).
 pub fn csv_of<T: Serialize>(rows: &[T]) -> Vec<u8> {

@@ -3,7 +3,7 @@
 use serde::Serialize;
 
 use crate::cycle::Cycle;
-use crate::powertrain::engine::Fuel;
+use crate::powertrain::engine::{Fuel, per_km};
 use crate::sim::{Losses, Run, Totals};
 
 const J_PER_KWH: f64 = 3.6e6;
@@ -64,13 +64,6 @@ pub struct SpanSummary {
 }
 
 /// Per km, or 0 over no distance.
-fn per_km(value: f64, distance_km: f64) -> f64 {
-    if distance_km > 0.0 {
-        value / distance_km
-    } else {
-        0.0
-    }
-}
 
 impl SpanSummary {
     pub fn new(t: &Totals, fuel: &Fuel) -> Self {
@@ -79,8 +72,8 @@ impl SpanSummary {
             distance_km: km,
             duration_s: t.duration_s,
             fuel_g: t.fuel_g,
-            fuel_l_100km: 100.0 * per_km(fuel.litres(t.fuel_g), km),
-            co2_g_km: per_km(fuel.co2_g(t.fuel_g), km),
+            fuel_l_100km: fuel.l_per_100km(t.fuel_g, km),
+            co2_g_km: fuel.co2_g_per_km(t.fuel_g, km),
             electric_energy_change_wh: t.ress_energy_change_wh,
             electric_consumption_wh_km: per_km(-t.ress_energy_change_wh, km),
             wheel_traction_kwh: t.wheel_traction_j / J_PER_KWH,

@@ -1,7 +1,8 @@
-//! What `hevsize sweep` and `hevsize merge` print of a whole report: the counts and the Pareto
-//! front's first points.
+//! What `hevsize sweep` and `hevsize merge` print of a whole report (the counts and the Pareto
+//! front's first points) and its figure, the front over the cloud of feasible points.
 
-use crate::sweep::collect::Summary;
+use super::plot::{Chart, PALETTE, Segment};
+use crate::sweep::collect::{FrontFigure, Summary};
 
 /// The summary file of a whole report.
 pub const SUMMARY: &str = "summary.toml";
@@ -42,4 +43,87 @@ pub fn text(command: &str, summary: &Summary) -> Vec<String> {
         lines.push(format!("    ... {} more in {SUMMARY}", counts.front - 20));
     }
     lines
+}
+
+/// Units by the suffix of a column's name, as the project names quantities.
+const UNITS: [(&str, &str); 13] = [
+    ("_g_km", "g/km"),
+    ("_l_100km", "l/100 km"),
+    ("_kwh", "kWh"),
+    ("_wh", "Wh"),
+    ("_kg", "kg"),
+    ("_kw", "kW"),
+    ("_w", "W"),
+    ("_nm", "N m"),
+    ("_rpm", "rpm"),
+    ("_km", "km"),
+    ("_a", "A"),
+    ("_v", "V"),
+    ("_ah", "Ah"),
+];
+
+/// An axis label with its unit: `co2_weighted_g_km` -> `co2 weighted (g/km)`; a quantity
+/// without a unit suffix is a ratio (`-`).
+pub fn axis_label(column: &str) -> String {
+    let name = column.rsplit('.').next().unwrap_or(column);
+    let (stem, unit) = UNITS
+        .iter()
+        .find_map(|(suffix, unit)| name.strip_suffix(suffix).map(|s| (s, *unit)))
+        .unwrap_or((name, "-"));
+    let path = column
+        .rsplit_once('.')
+        .map_or(String::new(), |(p, _)| format!("{p}."));
+    format!("{}{} ({unit})", path, stem.replace('_', " "))
+}
+
+/// Range of values with a 5 % margin.
+fn span(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    });
+    if lo > hi {
+        return (0.0, 1.0);
+    }
+    let pad = 0.05 * (hi - lo);
+    (lo - pad, hi + pad)
+}
+
+/// The figure of a whole report: the Pareto front over the feasible points, SVG.
+pub fn front_figure(figure: &FrontFigure) -> String {
+    let label = |k: usize| {
+        let (column, goal) = &figure.axes[k];
+        format!("{}, {goal}d", axis_label(column))
+    };
+    let links: Vec<Segment> = figure.front.windows(2).map(|w| (w[0], w[1])).collect();
+    Chart::new(
+        &format!(
+            "Pareto front of plan {} ({} points)",
+            figure.plan,
+            figure.cloud.len()
+        ),
+        &label(0),
+        &label(1),
+        span(figure.cloud.iter().map(|p| p.0)),
+        span(figure.cloud.iter().map(|p| p.1)),
+    )
+    .scatter(&figure.cloud, PALETTE[0], "feasible points")
+    .segments(&links, PALETTE[1], "")
+    .scatter(&figure.front, PALETTE[1], "Pareto front")
+    .render()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn labels_carry_units() {
+        assert_eq!(axis_label("co2_weighted_g_km"), "co2 weighted (g/km)");
+        assert_eq!(axis_label("battery_mass_kg"), "battery mass (kg)");
+        assert_eq!(
+            axis_label("motor.peak_torque_nm"),
+            "motor.peak torque (N m)"
+        );
+        assert_eq!(axis_label("fuel_saving"), "fuel saving (-)");
+    }
 }

@@ -1,10 +1,10 @@
 //! The per-step trace as CSV, its numbers written by the precision policy
-//! ([`super::precision`]); a quantity that does not apply to a step (`s` where no ECMS ran) is
+//! ([`crate::precision`]); a quantity that does not apply to a step (`s` where no ECMS ran) is
 //! an empty field.
 
-use super::precision::{DEFAULT, Resolution, resolution_of, round_to};
 use crate::cycle::Cycle;
 use crate::powertrain::RPM_TO_RAD_S;
+use crate::precision::{DEFAULT, Resolution, resolution_of, round_to};
 use crate::sim::StepRecord;
 
 /// Columns of `trace.csv`, with their units.

@@ -7,7 +7,6 @@ use serde::Serialize;
 use crate::cycle::Cycle;
 use crate::demand::Demand;
 use crate::ems::dp::{self, DEFAULT_BAND_WH, DpSettings};
-use crate::report::summary::SpanSummary;
 use crate::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
 use crate::vehicle::Vehicle;
 use crate::wltp::charge_sustaining::{CsCheck, TuneError};
@@ -129,7 +128,8 @@ pub fn run(
                     s: t.s,
                     s_tuner_evaluations: t.evaluations,
                     fuel_g: ecms_run.totals.fuel_g,
-                    fuel_l_100km: SpanSummary::new(&ecms_run.totals, fuel).fuel_l_100km,
+                    fuel_l_100km: fuel
+                        .l_per_100km(ecms_run.totals.fuel_g, ecms_run.totals.distance_m / 1e3),
                     soc_final: ecms_run.end.soc,
                     charge_sustaining: CsCheck::of_run(&ecms_run, demand, cycle),
                 };

@@ -7,7 +7,6 @@ use serde::Serialize;
 use super::pareto::Front;
 use super::plan::Goal;
 use super::shard::PlanInfo;
-use crate::report::plot::{Chart, PALETTE, Segment};
 
 /// The status of a point that ran.
 pub const OK: &str = "ok";
@@ -34,7 +33,18 @@ pub struct Collector {
 pub struct Finished {
     pub points_csv: Vec<u8>,
     pub summary: Summary,
-    pub figure: String,
+    pub figure: FrontFigure,
+}
+
+/// What the figure of a report shows (drawn by `report::sweep`): the first two objectives of
+/// every feasible point and of the Pareto front's members, in the front's order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrontFigure {
+    pub plan: String,
+    /// The two objectives' columns and goals, as axis titles: `co2_weighted_g_km, minimised`.
+    pub axes: [(String, &'static str); 2],
+    pub cloud: Vec<(f64, f64)>,
+    pub front: Vec<(f64, f64)>,
 }
 
 #[derive(Debug, Serialize)]
@@ -140,7 +150,12 @@ impl Collector {
         let points_csv = self.csv.into_inner().map_err(|e| e.to_string())?;
         let mut members = self.front.into_members();
         members.sort_by(|a, b| a.0[0].total_cmp(&b.0[0]).then_with(|| a.1[0].cmp(&b.1[0])));
-        let figure = figure(&self.info, &self.goals, &self.cloud, &members);
+        let figure = FrontFigure {
+            plan: self.info.name.clone(),
+            axes: [0, 1].map(|k| (self.info.objectives[k].column.clone(), self.goals[k].name())),
+            cloud: self.cloud,
+            front: members.iter().map(|(v, _)| (v[0], v[1])).collect(),
+        };
         let front: Vec<toml::Table> = members
             .iter()
             .map(|(_, row)| front_entry(&self.info.columns, row))
@@ -181,95 +196,4 @@ fn front_entry(columns: &[String], row: &[String]) -> toml::Table {
         }
     }
     t
-}
-
-/// Units by the suffix of a column's name, as the project names quantities.
-const UNITS: [(&str, &str); 13] = [
-    ("_g_km", "g/km"),
-    ("_l_100km", "l/100 km"),
-    ("_kwh", "kWh"),
-    ("_wh", "Wh"),
-    ("_kg", "kg"),
-    ("_kw", "kW"),
-    ("_w", "W"),
-    ("_nm", "N m"),
-    ("_rpm", "rpm"),
-    ("_km", "km"),
-    ("_a", "A"),
-    ("_v", "V"),
-    ("_ah", "Ah"),
-];
-
-/// An axis label with its unit: `co2_weighted_g_km` -> `co2 weighted (g/km)`; a quantity
-/// without a unit suffix is a ratio (`-`).
-pub fn axis_label(column: &str) -> String {
-    let name = column.rsplit('.').next().unwrap_or(column);
-    let (stem, unit) = UNITS
-        .iter()
-        .find_map(|(suffix, unit)| name.strip_suffix(suffix).map(|s| (s, *unit)))
-        .unwrap_or((name, "-"));
-    let path = column
-        .rsplit_once('.')
-        .map_or(String::new(), |(p, _)| format!("{p}."));
-    format!("{}{} ({unit})", path, stem.replace('_', " "))
-}
-
-/// Range of values with a 5 % margin.
-fn span(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-        (lo.min(v), hi.max(v))
-    });
-    if lo > hi {
-        return (0.0, 1.0);
-    }
-    let pad = 0.05 * (hi - lo);
-    (lo - pad, hi + pad)
-}
-
-fn figure(
-    info: &PlanInfo,
-    goals: &[Goal],
-    cloud: &[(f64, f64)],
-    front: &[(Vec<f64>, Vec<String>)],
-) -> String {
-    let label = |k: usize| {
-        format!(
-            "{}, {}d",
-            axis_label(&info.objectives[k].column),
-            goals[k].name()
-        )
-    };
-    let marks: Vec<(f64, f64)> = front.iter().map(|(v, _)| (v[0], v[1])).collect();
-    let links: Vec<Segment> = marks.windows(2).map(|w| (w[0], w[1])).collect();
-    Chart::new(
-        &format!(
-            "Pareto front of plan {} ({} points)",
-            info.name,
-            cloud.len()
-        ),
-        &label(0),
-        &label(1),
-        span(cloud.iter().map(|p| p.0)),
-        span(cloud.iter().map(|p| p.1)),
-    )
-    .scatter(cloud, PALETTE[0], "feasible points")
-    .segments(&links, PALETTE[1], "")
-    .scatter(&marks, PALETTE[1], "Pareto front")
-    .render()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn labels_carry_units() {
-        assert_eq!(axis_label("co2_weighted_g_km"), "co2 weighted (g/km)");
-        assert_eq!(axis_label("battery_mass_kg"), "battery mass (kg)");
-        assert_eq!(
-            axis_label("motor.peak_torque_nm"),
-            "motor.peak torque (N m)"
-        );
-        assert_eq!(axis_label("fuel_saving"), "fuel saving (-)");
-    }
 }

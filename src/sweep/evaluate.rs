@@ -249,8 +249,8 @@ fn fuel_and_co2(vehicle: &Vehicle, run: &Run) -> (f64, f64) {
     let fuel = &vehicle.engine.fuel;
     let km = run.totals.distance_m / 1000.0;
     (
-        100.0 * fuel.litres(run.totals.fuel_g) / km,
-        fuel.co2_g(run.totals.fuel_g) / km,
+        fuel.l_per_100km(run.totals.fuel_g, km),
+        fuel.co2_g_per_km(run.totals.fuel_g, km),
     )
 }
 

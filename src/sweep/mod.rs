@@ -16,7 +16,7 @@ pub mod shard;
 
 use rayon::prelude::*;
 
-use crate::report::precision;
+use crate::precision;
 
 use collect::{Collector, INFEASIBLE, OK};
 use evaluate::{Outcome, Parameters};

@@ -10,7 +10,6 @@ use super::collect::{INFEASIBLE, OK};
 use super::merge::MergeError;
 use super::shard::{FileDigest, MANIFEST, Manifest, POINTS};
 use crate::input::{self, Kind};
-use crate::report::MARKER;
 
 /// A shard's report as read.
 #[derive(Debug, Clone)]
@@ -31,8 +30,9 @@ const TEXT_COLUMNS: [&str; 6] = [
     "message",
 ];
 
-/// Reads the shard report in `dir`.
-pub fn read_part(dir: &Path) -> Result<Part, MergeError> {
+/// Reads the shard report in `dir`; `marker` is the name of the file the report writer adds
+/// beside the data files (`report::MARKER`, which guards the directory, not the data).
+pub fn read_part(dir: &Path, marker: &str) -> Result<Part, MergeError> {
     let file = dir.join(MANIFEST);
     let bad = |line: Option<usize>, field: &str, message: String| MergeError::Manifest {
         file: file.clone(),
@@ -64,7 +64,7 @@ pub fn read_part(dir: &Path) -> Result<Part, MergeError> {
     manifest
         .check()
         .map_err(|(field, message)| bad(None, field, message))?;
-    let points = verified_files(dir, &manifest)?;
+    let points = verified_files(dir, &manifest, marker)?;
     let rows = rows(&dir.join(POINTS), &points, &manifest)?;
     Ok(Part {
         dir: dir.to_path_buf(),
@@ -75,7 +75,7 @@ pub fn read_part(dir: &Path) -> Result<Part, MergeError> {
 
 /// Checks that the shard's directory holds exactly the data files its manifest lists, each
 /// with its size and digest; returns the bytes of its `points.csv`.
-fn verified_files(dir: &Path, manifest: &Manifest) -> Result<Vec<u8>, MergeError> {
+fn verified_files(dir: &Path, manifest: &Manifest, marker: &str) -> Result<Vec<u8>, MergeError> {
     let data = |name: &str, message: String| MergeError::Data {
         file: dir.join(name),
         message,
@@ -95,7 +95,7 @@ fn verified_files(dir: &Path, manifest: &Manifest) -> Result<Vec<u8>, MergeError
         let plain = Path::new(path)
             .file_name()
             .is_some_and(|n| n == path.as_str());
-        if !plain || path == MANIFEST || path == MARKER || !listed.insert(path.as_str()) {
+        if !plain || path == MANIFEST || path == marker || !listed.insert(path.as_str()) {
             return Err(MergeError::Manifest {
                 file: dir.join(MANIFEST),
                 line: None,
@@ -143,7 +143,7 @@ fn verified_files(dir: &Path, manifest: &Manifest) -> Result<Vec<u8>, MergeError
             })?
             .file_name();
         let name = name.to_string_lossy();
-        if name != MANIFEST && name != MARKER && !listed.contains(name.as_ref()) {
+        if name != MANIFEST && name != marker && !listed.contains(name.as_ref()) {
             return Err(data(
                 &name,
                 format!(

@@ -2,7 +2,7 @@
 //! stable id (the FNV-1a 64 hash of its canonical inputs), sorted by id.
 
 use super::plan::Plan;
-use crate::report::fingerprint;
+use crate::digest::fingerprint;
 use crate::spec::SpecError;
 use crate::vehicle::Vehicle;
 

@@ -55,7 +55,7 @@ fn digests(dir: &Path) -> BTreeMap<String, String> {
             let bytes = std::fs::read(e.path()).unwrap();
             (
                 e.file_name().to_string_lossy().into_owned(),
-                hevsize::report::fingerprint(&bytes),
+                hevsize::digest::fingerprint(&bytes),
             )
         })
         .collect()

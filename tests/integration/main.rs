@@ -169,14 +169,14 @@ pub fn non_finite_floats(report: &toml::Table) -> Vec<String> {
 }
 
 /// Half the step of the last digit at which a report writes `value` of the quantity `name`
-/// (`hevsize::report::precision`): the most a written number differs from the computed one.
+/// (`hevsize::precision`): the most a written number differs from the computed one.
 pub fn rounding(name: &str, value: f64) -> f64 {
-    0.5 * hevsize::report::precision::step(name, value)
+    0.5 * hevsize::precision::step(name, value)
 }
 
 /// A computed `value` of the quantity `name` as a report writes it.
 pub fn written(name: &str, value: f64) -> f64 {
-    hevsize::report::precision::round(name, value)
+    hevsize::precision::round(name, value)
 }
 
 /// Asserts that a report's `phi` is `curve`'s utility factor at the report's `r_cda_km`, both as

@@ -139,7 +139,7 @@ fn assert_balance(span: &toml::Value, what: &str) {
     let scale = supplied.abs().max(used.abs());
     assert!(scale > 0.1, "{what}: no energy flowed ({supplied} kWh)");
     let error = (supplied - used) / scale;
-    // each energy is written to its last digit (src/report/precision/mod.rs)
+    // each energy is written to its last digit (src/precision/mod.rs)
     let energies = [
         "fuel_energy_kwh",
         "battery_energy_out_kwh",

@@ -11,10 +11,10 @@ use super::{
     PlanUtilityFactor, PlanVehicle, RangeSpec, plan_error,
 };
 use crate::cycle::Cycle;
+use crate::digest::fingerprint;
 use crate::input::{self, Kind};
 use crate::quote::quoted;
 use crate::quote::show;
-use crate::report::fingerprint;
 use crate::spec::SpecError;
 use crate::sweep::evaluate::Evaluation;
 use crate::sweep::setting::numeric_field;
