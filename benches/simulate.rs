@@ -8,7 +8,7 @@ use hevsize::cycle::Cycle;
 use hevsize::demand::Demand;
 use hevsize::sim::{Manager, Options, Start, simulate};
 use hevsize::vehicle::Vehicle;
-use hevsize::wltp::tuner::charge_sustaining_run;
+use hevsize::wltp::charge_sustaining::charge_sustaining_run;
 
 fn main() {
     divan::main();

@@ -63,8 +63,6 @@ pub struct SpanSummary {
     pub trace_misses: usize,
 }
 
-/// Per km, or 0 over no distance.
-
 impl SpanSummary {
     pub fn new(t: &Totals, fuel: &Fuel) -> Self {
         let km = t.distance_m / 1000.0;

@@ -10,7 +10,7 @@ use crate::ems::dp::{self, DEFAULT_BAND_WH, DpSettings};
 use crate::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
 use crate::vehicle::Vehicle;
 use crate::wltp::charge_sustaining::{CsCheck, TuneError};
-use crate::wltp::tuner::{charge_sustaining_run, sustaining_policy};
+use crate::wltp::charge_sustaining::{charge_sustaining_run, sustaining_policy};
 
 /// The SoC grid points of `--soc-points` unless given.
 pub const DEFAULT_SOC_POINTS: usize = 401;

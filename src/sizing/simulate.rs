@@ -14,8 +14,8 @@ use crate::ems::dp::{BYTES_PER_NODE, MAX_TABLE_BYTES, MIN_SOC_POINTS, table_byte
 use crate::quote::show;
 use crate::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
 use crate::vehicle::Vehicle;
+use crate::wltp::charge_sustaining::sustaining_policy;
 use crate::wltp::charge_sustaining::{CsCheck, TuneError, balance_fraction, tune_s};
-use crate::wltp::tuner::sustaining_policy;
 
 /// The largest equivalence factor `--s`: at 100 the ECMS prices electric energy a hundred times
 /// above fuel and never uses the EM; the tuners search far below.

@@ -12,7 +12,7 @@
 //! source, and `locate` finds a field's span there; `bounds` holds the physical range of every
 //! field; `vehicle` checks the schema into the model section by section (`body`,
 //! `transmission`, `engine`, `motor`, `battery`, `ecms`); `fuel_map` checks the engine's fuel
-//! map, written inline or in a CSV file that `fuel_map_csv` reads.
+//! map, written inline or in a CSV file that `fuel_map::from_csv` reads.
 
 mod battery;
 mod body;
@@ -22,7 +22,6 @@ mod engine;
 mod error;
 mod feasibility;
 mod fuel_map;
-mod fuel_map_csv;
 mod locate;
 mod motor;
 mod schema;

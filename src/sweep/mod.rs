@@ -8,7 +8,6 @@ pub mod collect;
 pub mod evaluate;
 pub mod merge;
 pub mod pareto;
-pub mod part;
 pub mod plan;
 pub mod points;
 pub mod setting;

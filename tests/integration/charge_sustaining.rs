@@ -9,7 +9,7 @@ use hevsize::demand::Demand;
 use hevsize::sim::{Manager, Options, Run, Start, simulate};
 use hevsize::vehicle::Vehicle;
 use hevsize::wltp::charge_sustaining::CsCheck;
-use hevsize::wltp::tuner::charge_sustaining_run;
+use hevsize::wltp::charge_sustaining::charge_sustaining_run;
 
 use super::shipped_vehicle;
 

@@ -13,6 +13,7 @@ mod float_noise;
 mod fuel_map_csv;
 mod golden;
 mod grid_charge;
+mod import_graph;
 mod init;
 mod json;
 mod layout;

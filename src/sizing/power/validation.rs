@@ -13,8 +13,8 @@ use crate::powertrain::RPM_TO_RAD_S;
 use crate::sim::{Manager, Options, Run, Start, simulate};
 use crate::sizing::pack::{PackDesign, design_pack};
 use crate::vehicle::Vehicle;
+use crate::wltp::charge_sustaining::sustaining_policy;
 use crate::wltp::charge_sustaining::{CsCheck, TuneError, balance_fraction, tune_s};
-use crate::wltp::tuner::sustaining_policy;
 
 /// An EM of `max_power_w` and `base_speed_rad_s` from the vehicle's EM design, the battery
 /// its currents need, and the vehicle that carries both.

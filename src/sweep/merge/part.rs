@@ -6,10 +6,10 @@
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
-use super::collect::{INFEASIBLE, OK};
-use super::merge::MergeError;
-use super::shard::{FileDigest, MANIFEST, Manifest, POINTS};
+use super::MergeError;
 use crate::input::{self, Kind};
+use crate::sweep::collect::{INFEASIBLE, OK};
+use crate::sweep::shard::{FileDigest, MANIFEST, Manifest, POINTS};
 
 /// A shard's report as read.
 #[derive(Debug, Clone)]

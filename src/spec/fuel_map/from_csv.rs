@@ -4,10 +4,10 @@
 use std::ops::Range;
 use std::path::Path;
 
-use super::error::SpecError;
-use super::fuel_map::{MapInput, MapSource};
-use super::locate::Ctx;
+use super::{MapInput, MapSource};
 use crate::quote::quoted;
+use crate::spec::error::SpecError;
+use crate::spec::locate::Ctx;
 
 /// Byte ranges of the comma-separated cells of `text[line]`, each without its blanks.
 fn cells(text: &str, line: &Range<usize>) -> Vec<Range<usize>> {

@@ -1,20 +1,21 @@
 //! `[engine.fuel_map]`: the engine's fuel map, written inline or in a CSV file beside the spec
-//! ([`super::fuel_map_csv`]), checked into a table; its errors point into the file it is
+//! ([`from_csv`]), checked into a table; its errors point into the file it is
 //! written in.
 
 use std::ops::Range;
 use std::path::PathBuf;
 
-use super::bounds::{
-    ENGINE_SPEED_RPM, FUEL_FLOW_G_S, MAP_TORQUE_NM, MAX_BRAKE_EFFICIENCY, axis_fault, out_of_range,
-};
-use super::error::SpecError;
-use super::fuel_map_csv;
-use super::locate::{Ctx, indexed};
-use super::schema::FuelMapSpec;
 use crate::powertrain::RPM_TO_RAD_S;
 use crate::quote::show;
+use crate::spec::bounds::{
+    ENGINE_SPEED_RPM, FUEL_FLOW_G_S, MAP_TORQUE_NM, MAX_BRAKE_EFFICIENCY, axis_fault, out_of_range,
+};
+use crate::spec::error::SpecError;
+use crate::spec::locate::{Ctx, indexed};
+use crate::spec::schema::FuelMapSpec;
 use crate::table::Table2;
+
+mod from_csv;
 
 /// A fuel map as written, in the file's units (rpm, N m, g/s), and where it is written.
 pub(super) struct MapInput {
@@ -119,7 +120,7 @@ pub(super) fn build(
     lower_heating_value_j_kg: f64,
 ) -> Result<Table2, SpecError> {
     let map = match (&m.csv, &m.speed_rpm, &m.torque_nm, &m.fuel_g_s) {
-        (Some(csv), None, None, None) => fuel_map_csv::read(c, csv)?,
+        (Some(csv), None, None, None) => from_csv::read(c, csv)?,
         (None, Some(s), Some(t), Some(f)) => MapInput {
             speed_rpm: s.clone(),
             torque_nm: t.clone(),

@@ -4,8 +4,10 @@
 use std::path::{Component, Path, PathBuf};
 
 use super::collect::{Collector, Finished};
-pub use super::part::{Part, read_part};
+mod part;
+
 use super::shard::PlanInfo;
+pub use part::{Part, read_part};
 
 /// Why shards cannot be merged.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
