@@ -320,3 +320,37 @@ fn a_shard_larger_than_merge_reads_is_refused_up_front() {
     );
     assert!(!dir.path().join("parts").exists());
 }
+
+#[test]
+fn an_out_dir_that_reaches_a_shard_through_a_bind_mount_is_refused() {
+    let uid = std::process::Command::new("id").arg("-u").output().unwrap();
+    if String::from_utf8_lossy(&uid.stdout).trim() != "0" {
+        eprintln!("skipped: a bind mount needs root");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let parts = copy_of_shards(dir.path());
+    let parent = dir.path().join("parts");
+    let before = fs::read(parts[0].join("points.csv")).unwrap();
+    let bound = dir.path().join("bound");
+    fs::create_dir(&bound).unwrap();
+    let mounted = std::process::Command::new("mount")
+        .arg("--bind")
+        .arg(&parent)
+        .arg(&bound)
+        .status()
+        .unwrap();
+    assert!(mounted.success(), "root bind-mounts a directory");
+    let outcome = [
+        (bound.join("part-0-of-2"), "is the shard"),
+        (bound.join("part-0-of-2/merged"), "lies inside the shard"),
+        (bound.clone(), "holds the shard"),
+    ]
+    .map(|(out, how)| (merge(std::slice::from_ref(&parent), &out), how));
+    let _ = std::process::Command::new("umount").arg(&bound).status();
+    for ((code, stderr), how) in outcome {
+        assert_eq!(code, 2, "{how}: {stderr}");
+        assert!(stderr.contains(how), "{how}: {stderr}");
+    }
+    assert_eq!(fs::read(parts[0].join("points.csv")).unwrap(), before);
+}

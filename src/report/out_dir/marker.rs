@@ -11,6 +11,9 @@ use crate::digest::digest_hex;
 
 /// The version of the marker's layout: 2 lists the files; 1 (before) did not.
 const MARKER_FORMAT: i64 = 2;
+/// How each file's entry and the trailer of a complete report start.
+const FILE_ENTRY: &str = "\n[[file]]\n";
+const COMPLETE: &str = "\n[complete]\n";
 /// A marker is a few lines a file: anything larger is not one hevsize wrote.
 const MARKER_MAX_BYTES: u64 = 1 << 20;
 
@@ -41,9 +44,9 @@ pub(super) struct MarkerWriter {
 pub(super) fn write_marker(staging: &Path, provenance: &str) -> io::Result<MarkerWriter> {
     let mut file = File::create_new(staging.join(MARKER))?;
     file.lock()?;
-    write!(
-        file,
-        "{MARKER_HEADER}marker_format = {MARKER_FORMAT}\n{provenance}"
+    // Each part in one write, so that a kill leaves the marker whole up to a part at most.
+    file.write_all(
+        format!("{MARKER_HEADER}marker_format = {MARKER_FORMAT}\n{provenance}").as_bytes(),
     )?;
     Ok(MarkerWriter { file, listed: 0 })
 }
@@ -53,19 +56,20 @@ impl MarkerWriter {
     /// while writing it.
     pub fn list(&mut self, name: &str, contents: &[u8]) -> io::Result<()> {
         let path = toml::Value::String(name.to_string());
-        write!(
-            self.file,
-            "\n[[file]]\npath = {path}\nsize_bytes = {}\ndigest_xxh64 = \"{}\"\n",
+        let entry = format!(
+            "{FILE_ENTRY}path = {path}\nsize_bytes = {}\ndigest_xxh64 = \"{}\"\n",
             contents.len(),
             digest_hex(contents)
-        )?;
+        );
+        self.file.write_all(entry.as_bytes())?;
         self.listed += 1;
         Ok(())
     }
 
     /// Marks the report complete: every listed file is written as listed.
     pub fn complete(&mut self) -> io::Result<()> {
-        write!(self.file, "\n[complete]\nfiles = {}\n", self.listed)
+        let trailer = format!("{COMPLETE}files = {}\n", self.listed);
+        self.file.write_all(trailer.as_bytes())
     }
 }
 
@@ -82,23 +86,60 @@ pub(super) enum MarkerFault {
 /// files. A marker without a list (an older hevsize's, or a forged header) is refused: only a
 /// list can tell hevsize's files from a user's.
 pub(super) fn read_marker(dir: &Path) -> Result<Marker, MarkerFault> {
+    let bytes = marker_bytes(dir)?;
+    let text = std::str::from_utf8(&bytes)
+        .map_err(|_| MarkerFault::Unreadable("it is not UTF-8".into()))?;
+    parse_marker(text)
+}
+
+/// As [`read_marker`], for a staging directory, whose run may have been killed while it
+/// appended to its marker: a cut-off last part is left out (the file it would have listed is
+/// written only after it), and the marker is taken as that of an unfinished report.
+pub(super) fn read_staged_marker(dir: &Path) -> Result<Marker, MarkerFault> {
+    let bytes = marker_bytes(dir)?;
+    let text = String::from_utf8_lossy(&bytes);
+    let fault = match parse_marker(&text) {
+        Err(MarkerFault::Unreadable(why)) => why,
+        whole => return whole,
+    };
+    let cut = [FILE_ENTRY, COMPLETE]
+        .iter()
+        .filter_map(|part| text.rfind(part))
+        .max();
+    match cut.map(|cut| parse_marker(&text[..cut])) {
+        Some(Ok(before)) => Ok(Marker {
+            complete: false,
+            ..before
+        }),
+        _ => Err(MarkerFault::Unreadable(fault)),
+    }
+}
+
+/// The bytes of `dir`'s marker: a regular file of at most [`MARKER_MAX_BYTES`].
+fn marker_bytes(dir: &Path) -> Result<Vec<u8>, MarkerFault> {
     let path = dir.join(MARKER);
     let meta = fs::symlink_metadata(&path).map_err(|_| MarkerFault::Missing)?;
     if !meta.is_file() {
         return Err(MarkerFault::Missing);
     }
-    let unreadable = |why: &str| MarkerFault::Unreadable(why.to_string());
     let mut bytes = Vec::new();
     open_regular(&path)
         .and_then(|f| f.take(MARKER_MAX_BYTES + 1).read_to_end(&mut bytes))
         .map_err(|e| MarkerFault::Unreadable(format!("cannot read it: {e}")))?;
     if bytes.len() as u64 > MARKER_MAX_BYTES {
-        return Err(unreadable("it is larger than any marker hevsize writes"));
+        return Err(MarkerFault::Unreadable(
+            "it is larger than any marker hevsize writes".into(),
+        ));
     }
-    if !bytes.starts_with(MARKER_MAGIC) {
+    Ok(bytes)
+}
+
+/// A marker's text, checked: hevsize's header, format and list.
+fn parse_marker(text: &str) -> Result<Marker, MarkerFault> {
+    let unreadable = |why: &str| MarkerFault::Unreadable(why.to_string());
+    if !text.as_bytes().starts_with(MARKER_MAGIC) {
         return Err(unreadable("it does not start as hevsize's markers do"));
     }
-    let text = std::str::from_utf8(&bytes).map_err(|_| unreadable("it is not UTF-8"))?;
     let table: toml::Table = text
         .parse()
         .map_err(|_| unreadable("it is not the TOML hevsize writes"))?;
@@ -195,13 +236,43 @@ pub(super) fn lock_marker(dir: &Path) -> Option<File> {
     still_the_marker(dir, file)
 }
 
-/// Takes the lock of `dir`'s marker, waiting while another run holds it (a run that is putting
-/// its report there, or moving the report aside: neither waits on anything itself); `None` when
-/// the marker is gone or the directory was replaced meanwhile (its marker is another file now).
-pub(super) fn wait_for_marker(dir: &Path) -> Option<File> {
-    let file = open_regular(&dir.join(MARKER)).ok()?;
-    file.lock().ok()?;
-    still_the_marker(dir, file)
+/// How long a run waits for the lock of the report it replaces: another run holds it for the
+/// moment it takes to put its report there or to move the earlier one aside and remove it.
+#[cfg(not(test))]
+pub(super) const LOCK_PATIENCE: std::time::Duration = std::time::Duration::from_secs(30);
+/// The unit tests' patience, so that a test of a lock never released takes a moment.
+#[cfg(test)]
+pub(super) const LOCK_PATIENCE: std::time::Duration = std::time::Duration::from_millis(200);
+
+/// The lock of a report's marker, as [`wait_for_marker`] found it.
+#[derive(Debug)]
+pub(super) enum MarkerLock {
+    Held(File),
+    /// The marker is gone, or the directory was replaced meanwhile (its marker is another file).
+    Moved,
+    /// Still locked after [`LOCK_PATIENCE`]: not a run putting its report in place.
+    TimedOut,
+}
+
+/// Takes the lock of `dir`'s marker, waiting at most [`LOCK_PATIENCE`] while another holds it
+/// (a run that is putting its report there, or moving the report aside: neither waits on
+/// anything itself).
+pub(super) fn wait_for_marker(dir: &Path) -> MarkerLock {
+    let Ok(file) = open_regular(&dir.join(MARKER)) else {
+        return MarkerLock::Moved;
+    };
+    let start = std::time::Instant::now();
+    loop {
+        match file.try_lock() {
+            Ok(()) => break,
+            Err(std::fs::TryLockError::WouldBlock) if start.elapsed() < LOCK_PATIENCE => {
+                std::thread::sleep(std::time::Duration::from_millis(5));
+            }
+            Err(std::fs::TryLockError::WouldBlock) => return MarkerLock::TimedOut,
+            Err(std::fs::TryLockError::Error(_)) => return MarkerLock::Moved,
+        }
+    }
+    still_the_marker(dir, file).map_or(MarkerLock::Moved, MarkerLock::Held)
 }
 
 /// The locked `file` if it is still `dir`'s marker: a run that removed the marker (or moved its

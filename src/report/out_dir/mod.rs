@@ -224,8 +224,16 @@ impl OutDir {
                     .map(Some),
                 Existing::Report => match wait_for_marker(&self.target) {
                     // it moved while this run waited: look again
-                    None => continue,
-                    Some(lock) => {
+                    MarkerLock::Moved => continue,
+                    MarkerLock::TimedOut => {
+                        return Err(self.error(format!(
+                            "its {MARKER} has been locked by another process for {} s, which no \
+                             hevsize run putting its report there takes (a program holding a lock \
+                             on it, or a run stopped with SIGSTOP); the earlier report is kept",
+                            LOCK_PATIENCE.as_secs()
+                        )));
+                    }
+                    MarkerLock::Held(lock) => {
                         earlier_lock = Some(lock);
                         keep_mode_and_owner(&self.target, &self.staging)
                             .and_then(|()| self.swap())

@@ -128,11 +128,19 @@ pub(super) fn recover(parent: &Path, name: &str, target: &Path, notes: &mut Vec<
         let Some(lock) = lock_marker(&path) else {
             continue;
         };
-        let complete = match read_marker(&path) {
+        let marker = match kind {
+            // a run killed while it appended to its marker leaves its last part cut off
+            Leftover::Staging => read_staged_marker(&path),
+            Leftover::Backup => read_marker(&path),
+        };
+        let complete = match marker {
             Ok(marker) => marker.complete,
-            // Not yet written: a run killed between creating its marker and writing it, or a
-            // live one in the instant before it locks it, which a minute tells apart.
-            Err(MarkerFault::Unreadable(_)) if kind == Leftover::Staging => {
+            // Not yet written (0 bytes): a run killed between creating its marker and writing
+            // it, or a live one in the instant before it locks it, which a minute tells apart.
+            Err(MarkerFault::Unreadable(_))
+                if kind == Leftover::Staging
+                    && fs::metadata(path.join(MARKER)).is_ok_and(|m| m.len() == 0) =>
+            {
                 if !a_minute_old(&path.join(MARKER)) {
                     continue;
                 }

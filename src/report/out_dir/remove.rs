@@ -26,7 +26,11 @@ pub(super) fn remove_listed(dir: &Path, listing: Listing) -> io::Result<()> {
     if !meta.is_dir() {
         return Err(io::Error::other("it is not a directory"));
     }
-    match read_marker(dir) {
+    let marker = match listing {
+        Listing::Written => read_marker(dir),
+        Listing::Staged => read_staged_marker(dir),
+    };
+    match marker {
         Ok(marker) => {
             let dev = device(&meta);
             for file in &marker.files {
@@ -46,8 +50,8 @@ pub(super) fn remove_listed(dir: &Path, listing: Listing) -> io::Result<()> {
         // No marker: an empty directory that a report replaced, or a run that was killed
         // before it wrote its marker.
         Err(MarkerFault::Missing) => {}
-        // A marker cut short by a kill before it was written, in a staging directory that
-        // holds nothing else, since files are written only after it.
+        // A marker not yet written (a kill between creating and writing it), in a staging
+        // directory that holds nothing else, since files are written only after it.
         Err(MarkerFault::Unreadable(_)) if listing == Listing::Staged && only_the_marker(dir) => {
             ignore_gone(fs::remove_file(dir.join(MARKER)))?;
         }

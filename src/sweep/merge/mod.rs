@@ -159,18 +159,40 @@ fn resolved(path: &Path, depth: usize) -> PathBuf {
     path.to_path_buf()
 }
 
+/// A directory's device and inode: the same through a bind mount as at its own path.
+type Identity = (u64, u64);
+
+/// The identity of `path`, if it exists, and of each of its existing ancestors.
+fn identities(path: &Path) -> (Option<Identity>, Vec<Identity>) {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt as _;
+        let id = |p: &Path| std::fs::metadata(p).ok().map(|m| (m.dev(), m.ino()));
+        let full = resolved(path, 0);
+        (id(&full), full.ancestors().filter_map(id).collect())
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = path;
+        (None, Vec::new())
+    }
+}
+
 /// Refuses an out dir that is, lies inside or holds one of the shards' directories `parts`,
-/// compared as canonical paths (through symbolic links): writing there would replace a shard
-/// being merged, or (replacing the directory that holds it) delete it.
+/// compared as canonical paths (through symbolic links) and by device and inode (through bind
+/// mounts): writing there would replace a shard being merged, or (replacing the directory that
+/// holds it) delete it.
 pub fn check_out_dir(out: &Path, parts: &[PathBuf]) -> Result<(), MergeError> {
     let target = resolved(out, 0);
+    let (target_id, target_line) = identities(out);
     for part in parts {
         let input = resolved(part, 0);
-        let how = if target == input {
+        let (input_id, input_line) = identities(part);
+        let how = if target == input || (target_id.is_some() && target_id == input_id) {
             "is"
-        } else if target.starts_with(&input) {
+        } else if target.starts_with(&input) || input_id.is_some_and(|i| target_line.contains(&i)) {
             "lies inside"
-        } else if input.starts_with(&target) {
+        } else if input.starts_with(&target) || target_id.is_some_and(|t| input_line.contains(&t)) {
             "holds"
         } else {
             continue;

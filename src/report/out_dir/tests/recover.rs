@@ -102,3 +102,39 @@ fn a_backup_is_restored_when_the_report_is_missing() {
     drop(out);
     assert_eq!(names(dir.path()), ["out"]);
 }
+
+#[test]
+fn a_marker_cut_off_by_a_kill_while_it_was_appended_to_is_removed_with_its_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let target = dir.path().join("out");
+    report(&target, "old");
+    // a whole file listed and written, then a kill in the middle of the next entry, and one in
+    // the middle of the trailer
+    for (n, tail) in [(0, "\n[[file]]\npath = "), (1, "\n[complete]\nfiles = ")] {
+        let leftover = dir.path().join(format!(".out.partial-1-{n}"));
+        dead_marked_dir(&leftover, "staged", false);
+        let mut marker = File::options()
+            .append(true)
+            .open(leftover.join(MARKER))
+            .unwrap();
+        marker.write_all(tail.as_bytes()).unwrap();
+        assert!(read_marker(&leftover).is_err(), "cut off: not whole");
+    }
+    let committed = report(&target, "new");
+    assert_eq!(names(dir.path()), ["out"], "{:?}", committed.notes);
+    // a marker of garbage beside a user's file is not a cut-off one: left alone
+    let garbage = dir.path().join(".out.partial-1-2");
+    fs::create_dir(&garbage).unwrap();
+    fs::write(garbage.join(MARKER), "# hevsize report: [[[").unwrap();
+    fs::write(garbage.join("mine.txt"), "mine").unwrap();
+    let committed = report(&target, "newer");
+    assert!(
+        committed.notes[0].contains("not one hevsize wrote"),
+        "{:?}",
+        committed.notes
+    );
+    assert_eq!(
+        fs::read_to_string(garbage.join("mine.txt")).unwrap(),
+        "mine"
+    );
+}

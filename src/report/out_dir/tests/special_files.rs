@@ -45,3 +45,22 @@ fn a_fifo_or_a_link_in_a_report_is_refused_unopened() {
         committed.notes
     );
 }
+
+#[test]
+fn a_marker_locked_by_another_program_is_waited_for_a_while_then_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let target = dir.path().join("out");
+    report(&target, "old");
+    let holder = File::open(target.join(MARKER)).unwrap();
+    holder.lock().unwrap();
+    let mut out = OutDir::create(&target, PROVENANCE).unwrap();
+    out.write("a.txt", b"new").unwrap();
+    let e = out.commit().unwrap_err();
+    assert!(e.message.contains("locked by another process"), "{e}");
+    assert_eq!(fs::read_to_string(target.join("a.txt")).unwrap(), "old");
+    assert_eq!(names(dir.path()), ["out"]);
+    // released, the report is replaced
+    drop(holder);
+    report(&target, "new");
+    assert_eq!(fs::read_to_string(target.join("a.txt")).unwrap(), "new");
+}
