@@ -402,3 +402,57 @@ fn a_flat_curve_sizes_the_fewest_strings_that_meet_the_target() {
         }
     }
 }
+
+#[test]
+fn on_a_curve_flat_after_20_km_every_target_gets_the_fewest_strings_and_a_true_best() {
+    // The review's curve: flat at 0.8 from 20 km. The weighted CO2 falls to 43.2 g/km at 7
+    // strings (12.30 kWh, R_CDA 24.2 km) and rises again with the mass of more; eq. 5 settled
+    // at 26.36 kWh for 44 g/km, and 43.3 or 46 g/km exited 3 "out of reach ... gives 46.4 g/km
+    // at best" (the largest pack's CO2, not the best).
+    let dir = tempfile::tempdir().unwrap();
+    let curve = dir.path().join("flat.toml");
+    fs::write(
+        &curve,
+        "distance_km = [0, 5, 10, 15, 20, 25, 30, 40, 50, 100, 200]\n\
+         utility_factor = [0, 0.2, 0.4, 0.6, 0.8, 0.8, 0.8, 0.8, 0.8, 0.8, 0.8]\n",
+    )
+    .unwrap();
+    let curve = curve.to_str().unwrap();
+    for target in ["43.3", "44", "46", "48"] {
+        let s = capacity(
+            &dir.path().join(format!("out-{target}")),
+            &[
+                "--utility-factor",
+                curve,
+                "--target-co2",
+                target,
+                "--sweep",
+                "10",
+            ],
+        );
+        assert_eq!(num(&s["pack"]["cells_in_parallel"]), 7.0, "{target} g/km");
+        assert!(
+            num(&s["wltp"]["co2_weighted_g_km"]) <= 43.3,
+            "{target} g/km"
+        );
+    }
+    let out = dir.path().join("out-40");
+    let run = Command::cargo_bin("hevsize")
+        .unwrap()
+        .args(["capacity", "--utility-factor", curve, "--target-co2", "40"])
+        .arg("--vehicle")
+        .arg(crate::shipped_vehicle("p2_phev"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(3), "{stderr}");
+    assert!(
+        stderr.contains(
+            "no pack up to 60 kWh meets it; the best of those tried, 12.30 kWh, gives 43.2 g/km"
+        ),
+        "{stderr}"
+    );
+    assert!(!out.exists());
+}

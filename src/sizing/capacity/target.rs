@@ -5,9 +5,10 @@
 //! Eq. 4-5 invert the utility-factor curve, which a flat curve (a measured table that stays at
 //! 0.8, a curve at 1, a tiny d_n) cannot do: where eq. 5 gives no capacity (eq. 4 undefined at a
 //! result of 0 g/km, or the curve flat at phi_Tar), proposes a capacity already run, or has not
-//! settled in [`MAX_ITERATIONS`] runs, the search brackets the target between whole-string
-//! packs by their verified CO2 (the CD+CS test run at each) and bisects on the count of strings.
-//! Where eq. 5 settles, nothing else runs.
+//! settled in [`MAX_ITERATIONS`] runs, and where the pack that holds eq. 5's capacity cannot be
+//! grown to the target, the search runs whole-string packs on a grid by their verified CO2 (the
+//! CD+CS test at each) and bisects on the count of strings. Where eq. 5 settles, nothing else
+//! runs.
 
 use serde::Serialize;
 
@@ -56,11 +57,12 @@ pub enum TargetError {
     #[error(transparent)]
     Capacity(#[from] CapacityError),
     #[error(
-        "a weighted CO2 of {target_g_km} g/km is out of reach: the largest allowed capacity, {max_kwh} kWh, gives {best_g_km:.1} g/km at best"
+        "a weighted CO2 of {target_g_km} g/km is out of reach: no pack up to {max_kwh} kWh meets it; the best of those tried, {best_kwh:.2} kWh, gives {best_g_km:.1} g/km"
     )]
     Unreachable {
         target_g_km: f64,
         max_kwh: f64,
+        best_kwh: f64,
         best_g_km: f64,
     },
     #[error(
@@ -178,7 +180,9 @@ pub fn estimate(
 }
 
 /// Sizes the capacity for `target_g_km` under the curve `uf` from `tentative_kwh`, never above
-/// `max_kwh`, on the tests of `tests`.
+/// `max_kwh`, on the tests of `tests`: eq. 5 repeated until within 1 g/km, then the pack of
+/// whole strings that holds that capacity, strings added while it is above the target; where
+/// either fails, the search on the verified CO2 ([`Search::smallest_meeting`]).
 pub fn size_for_target(
     tests: &mut Tests,
     uf: &UtilityFactor,
@@ -188,57 +192,30 @@ pub fn size_for_target(
 ) -> Result<TargetSizing, TargetError> {
     let (estimate, first) = estimate(tests, uf, tentative_kwh, target_g_km, max_kwh)?;
     let mut iterations = vec![iteration(&first)];
-    if (first.co2_weighted_g_km - target_g_km).abs() <= 1.0 {
-        return verify_pack(
-            tests,
-            uf,
-            tentative_kwh,
-            target_g_km,
-            max_kwh,
-            estimate,
-            iterations,
-        );
-    }
-    let mut next = estimate.capacity_target_kwh;
-    for _ in 0..MAX_ITERATIONS {
-        // No capacity, or one already run (eq. 5 goes round in a circle): bisect instead.
-        let Some(e) = next.filter(|e| iterations.iter().all(|i| i.capacity_kwh != *e)) else {
-            break;
-        };
-        let row = tests.row(e, uf)?;
-        iterations.push(iteration(&row));
-        if (row.co2_weighted_g_km - target_g_km).abs() <= 1.0 {
-            return verify_pack(tests, uf, e, target_g_km, max_kwh, estimate, iterations);
-        }
-        if e >= max_kwh && row.co2_weighted_g_km > target_g_km {
-            return Err(TargetError::Unreachable {
-                target_g_km,
-                max_kwh,
-                best_g_km: row.co2_weighted_g_km,
-            });
-        }
-        // A capacity that does not deplete, or whose eq. 4 asks no battery, is a point of the
-        // bisection too.
-        next = next_capacity(uf, e, &row, target_g_km, max_kwh)
-            .ok()
-            .flatten()
-            .map(|t| t.capacity_kwh);
-    }
     let search = Search {
         uf,
         target_g_km,
         max_kwh,
     };
-    let capacity_kwh = search.bisect(tests, &mut iterations)?;
-    verify_pack(
-        tests,
-        uf,
-        capacity_kwh,
-        target_g_km,
-        max_kwh,
+    let settled = if (first.co2_weighted_g_km - target_g_km).abs() <= 1.0 {
+        Some(tentative_kwh)
+    } else {
+        search.eq5(tests, estimate.capacity_target_kwh, &mut iterations)?
+    };
+    let pack = match settled {
+        Some(capacity_kwh) => search.grow_pack(tests, capacity_kwh, &mut iterations)?,
+        None => None,
+    };
+    let capacity_kwh = match pack {
+        Some(capacity_kwh) => capacity_kwh,
+        None => search.smallest_meeting(tests, &mut iterations)?,
+    };
+    Ok(TargetSizing {
         estimate,
         iterations,
-    )
+        row: tests.row(capacity_kwh, uf)?,
+        test: tests.test(capacity_kwh, uf)?,
+    })
 }
 
 /// A verification run's record.
@@ -251,20 +228,89 @@ fn iteration(row: &CapacityRow) -> Iteration {
     }
 }
 
-/// The search for the target by the verified CO2 where eq. 5 does not settle.
+/// Eq. 5 on a vehicle's tests, and the search by the verified CO2 where it does not settle.
 struct Search<'a> {
     uf: &'a UtilityFactor,
     target_g_km: f64,
     max_kwh: f64,
 }
 
+/// The grid of pack sizes the search first tries, in strings up to the most that `max_kwh`
+/// holds, before it bisects between the last that misses the target and the first that meets it.
+const SCAN_POINTS: usize = 16;
+
 impl Search<'_> {
-    /// The capacity of the fewest whole strings whose CD+CS test meets the target, by
-    /// bisection on the count of strings between a pack that meets it (the smallest of the
-    /// runs so far that does, else the largest pack within `max_kwh`) and none; every run is
-    /// recorded in `iterations`. Where the CO2 does not fall with the capacity all the way,
-    /// the count found is one whose pack meets the target and one string less does not.
-    fn bisect(
+    /// Eq. 5 repeated from `next` until a capacity's verified CO2 is within 1 g/km of the
+    /// target (that capacity), or it gives no capacity, one already run, the largest above the
+    /// target, or [`MAX_ITERATIONS`] runs (`None`).
+    fn eq5(
+        &self,
+        tests: &mut Tests,
+        mut next: Option<f64>,
+        iterations: &mut Vec<Iteration>,
+    ) -> Result<Option<f64>, TargetError> {
+        for _ in 0..MAX_ITERATIONS {
+            let Some(e) = next.filter(|e| iterations.iter().all(|i| i.capacity_kwh != *e)) else {
+                return Ok(None);
+            };
+            let row = tests.row(e, self.uf)?;
+            iterations.push(iteration(&row));
+            if (row.co2_weighted_g_km - self.target_g_km).abs() <= 1.0 {
+                return Ok(Some(e));
+            }
+            if e >= self.max_kwh && row.co2_weighted_g_km > self.target_g_km {
+                return Ok(None);
+            }
+            // A capacity that does not deplete, or whose eq. 4 asks no battery, is refused.
+            next = next_capacity(self.uf, e, &row, self.target_g_km, self.max_kwh)
+                .ok()
+                .flatten()
+                .map(|t| t.capacity_kwh);
+        }
+        Ok(None)
+    }
+
+    /// The pack of whole strings that holds `capacity_kwh`, run through the test itself, with
+    /// strings added while its weighted CO2 is above the target (the pack must meet it): its
+    /// capacity; `None` past `max_kwh`, where a string more does not lower the CO2 (the mass
+    /// costs more than the range gives, as on a flat curve), or where the pack meets the target
+    /// on a flat stretch of the curve (a smaller one may too).
+    fn grow_pack(
+        &self,
+        tests: &mut Tests,
+        capacity_kwh: f64,
+        iterations: &mut Vec<Iteration>,
+    ) -> Result<Option<f64>, TargetError> {
+        let base = tests.vehicle.drive.battery.clone();
+        let string_kwh = base.with_parallel(1.0).nominal_energy_wh() / 1e3;
+        let mut e = whole_strings_kwh(&base, capacity_kwh);
+        let mut last_g_km = f64::INFINITY;
+        loop {
+            let row = tests.row(e, self.uf)?;
+            iterations.push(iteration(&row));
+            if row.co2_weighted_g_km <= self.target_g_km {
+                // On a flat stretch of the curve a smaller pack has the same UF and less mass:
+                // eq. 5 cannot see it, the search can.
+                return Ok(rises_after(self.uf, row.r_cda_km).then_some(e));
+            }
+            if e + string_kwh > self.max_kwh
+                || row.co2_weighted_g_km >= last_g_km
+                || iterations.len() > 2 * MAX_ITERATIONS
+            {
+                return Ok(None);
+            }
+            last_g_km = row.co2_weighted_g_km;
+            e = whole_strings_kwh(&base, e + string_kwh);
+        }
+    }
+
+    /// The capacity of the fewest whole strings whose CD+CS test meets the target: packs on a
+    /// grid of [`SCAN_POINTS`] sizes up to `max_kwh`, from the smallest, until one meets it,
+    /// then bisection on the count of strings between it and the grid's size before. The CO2
+    /// need not fall with the capacity all the way (past a flat stretch of the curve the mass
+    /// raises it again): the pack found meets the target, one string less does not. Where no
+    /// pack of the grid meets it, the best of all the runs is told.
+    fn smallest_meeting(
         &self,
         tests: &mut Tests,
         iterations: &mut Vec<Iteration>,
@@ -274,40 +320,41 @@ impl Search<'_> {
         let pack_kwh =
             |strings: usize| base.with_parallel(strings as f64).nominal_energy_wh() / 1e3;
         let most = ((self.max_kwh / string_kwh + 1e-9).floor() as usize).max(1);
-        // the verified CO2 of a pack of `strings` strings, g/km
-        let mut co2 = |strings: usize, iterations: &mut Vec<Iteration>| {
+        let mut meets = |strings: usize, iterations: &mut Vec<Iteration>| {
             let row = tests.row(pack_kwh(strings), self.uf)?;
             iterations.push(iteration(&row));
-            Ok::<_, TargetError>(row.co2_weighted_g_km)
+            Ok::<_, TargetError>(row.co2_weighted_g_km <= self.target_g_km)
         };
-        let smallest_met = iterations
-            .iter()
-            .filter(|i| i.co2_weighted_g_km <= self.target_g_km)
-            .map(|i| i.capacity_kwh)
-            .fold(f64::INFINITY, f64::min);
-        let seen = ((smallest_met / string_kwh - 1e-9).ceil().max(1.0) as usize).min(most);
-        let mut hi = seen;
-        let at_hi = co2(hi, iterations)?;
-        if at_hi > self.target_g_km {
-            let largest_g_km = if hi == most {
-                at_hi
-            } else {
-                co2(most, iterations)?
-            };
-            if largest_g_km > self.target_g_km {
-                return Err(TargetError::Unreachable {
-                    target_g_km: self.target_g_km,
-                    max_kwh: self.max_kwh,
-                    best_g_km: largest_g_km,
-                });
-            }
-            hi = most;
-        }
-        // `lo` strings fail the target (0: none, never run).
+        let mut grid: Vec<usize> = (1..=SCAN_POINTS)
+            .map(|k| (most * k).div_ceil(SCAN_POINTS))
+            .collect();
+        grid.dedup();
+        // `lo` strings miss the target (0: none, never run), `hi` meet it.
         let mut lo = 0;
+        let mut hi = None;
+        for strings in grid {
+            if meets(strings, iterations)? {
+                hi = Some(strings);
+                break;
+            }
+            lo = strings;
+        }
+        let Some(mut hi) = hi else {
+            let best = iterations
+                .iter()
+                .filter(|i| i.capacity_kwh <= self.max_kwh)
+                .min_by(|a, b| a.co2_weighted_g_km.total_cmp(&b.co2_weighted_g_km))
+                .expect("the grid ran within max_kwh");
+            return Err(TargetError::Unreachable {
+                target_g_km: self.target_g_km,
+                max_kwh: self.max_kwh,
+                best_kwh: best.capacity_kwh,
+                best_g_km: best.co2_weighted_g_km,
+            });
+        };
         while hi - lo > 1 {
             let mid = lo + (hi - lo) / 2;
-            if co2(mid, iterations)? <= self.target_g_km {
+            if meets(mid, iterations)? {
                 hi = mid;
             } else {
                 lo = mid;
@@ -323,47 +370,4 @@ pub fn whole_strings_kwh(base: &Battery, capacity_kwh: f64) -> f64 {
     let strings = battery_for_capacity(base, capacity_kwh).cells_in_parallel;
     let whole = (strings - 1e-9).ceil().max(1.0);
     base.with_parallel(whole).nominal_energy_wh() / 1e3
-}
-
-/// The pack for a capacity that meets the target within 1 g/km: the whole-string pack that holds
-/// `capacity_kwh`, run through the test itself, with strings added while its weighted CO2 is
-/// above the target (the pack must meet it), never above `max_kwh`. Its run is the last
-/// iteration, and its row and test are the sizing's: the summary reports the pack it designs.
-fn verify_pack(
-    tests: &mut Tests,
-    uf: &UtilityFactor,
-    capacity_kwh: f64,
-    target_g_km: f64,
-    max_kwh: f64,
-    estimate: Estimate,
-    mut iterations: Vec<Iteration>,
-) -> Result<TargetSizing, TargetError> {
-    let base = tests.vehicle.drive.battery.clone();
-    let string_kwh = base.with_parallel(1.0).nominal_energy_wh() / 1e3;
-    let mut e = whole_strings_kwh(&base, capacity_kwh);
-    loop {
-        let row = tests.row(e, uf)?;
-        iterations.push(Iteration {
-            capacity_kwh: row.capacity_kwh,
-            co2_weighted_g_km: row.co2_weighted_g_km,
-            r_cda_km: row.r_cda_km,
-            utility_factor_r_cda: row.utility_factor_r_cda,
-        });
-        if row.co2_weighted_g_km <= target_g_km {
-            return Ok(TargetSizing {
-                estimate,
-                iterations,
-                test: tests.test(e, uf)?,
-                row,
-            });
-        }
-        if e + string_kwh > max_kwh || iterations.len() > 2 * MAX_ITERATIONS {
-            return Err(TargetError::Unreachable {
-                target_g_km,
-                max_kwh,
-                best_g_km: row.co2_weighted_g_km,
-            });
-        }
-        e = whole_strings_kwh(&base, e + string_kwh);
-    }
 }

@@ -202,6 +202,7 @@ fn co2_target_no_capacity_reaches() {
     assert_eq!(failed.code, EXIT_INFEASIBLE, "{}", failed.stderr);
     assert_says(
         &failed.stderr,
-        "a weighted CO2 of 1 g/km is out of reach: the largest allowed capacity, 10 kWh",
+        "a weighted CO2 of 1 g/km is out of reach: no pack up to 10 kWh meets it; the best of \
+         those tried,",
     );
 }
