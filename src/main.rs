@@ -8,6 +8,13 @@ macro_rules! outln {
     };
 }
 
+/// Prints a JSON document on stdout (see `stdout::json`).
+macro_rules! outjson {
+    ($document:expr) => {
+        crate::stdout::json(&$document)
+    };
+}
+
 /// `eprintln!` that ignores a closed stderr.
 macro_rules! errln {
     ($($arg:tt)*) => {{
@@ -57,7 +64,7 @@ fn main() -> ExitCode {
         Err(failure) => {
             report(&failure);
             if json && !matches!(failure, Failure::Output(_)) {
-                outln!("{}", failure.to_json());
+                outjson!(failure.to_json());
                 let _ = stdout::finish();
             }
             ExitCode::from(failure.exit_code())

@@ -50,12 +50,6 @@ pub fn escaped(text: &str) -> String {
     out
 }
 
-/// `text` with its line breaks kept and every other character as [`escaped`] shows it: a
-/// summary of several lines that quotes names from the inputs.
-pub fn escaped_lines(text: &str) -> String {
-    text.split('\n').map(escaped).collect::<Vec<_>>().join("\n")
-}
-
 /// `text` escaped and cut to [`MAX_QUOTE_CHARS`] characters, `...` ending a cut one: a value,
 /// a name or a CSV cell as a message quotes it.
 pub fn quoted(text: &str) -> String {
@@ -233,7 +227,7 @@ mod tests {
         assert_eq!(escaped("tab\there\r\n"), "tab\\there\\r\\n");
         assert_eq!(escaped("\u{7f}\u{85}\u{202e}"), "\\x7f\\u{85}\\u{202e}");
         // Everything else as it is, a backslash too.
-        assert_eq!(escaped_lines("a\x1b\nb\0"), "a\\x1b\nb\\0");
+        assert_eq!(escaped("a\x1b\nb\0"), "a\\x1b\\nb\\0");
         assert_eq!(escaped("Übersetzung 50 % \\ µ"), "Übersetzung 50 % \\ µ");
     }
 

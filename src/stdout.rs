@@ -7,10 +7,20 @@ use std::sync::{Mutex, PoisonError};
 /// The first write error other than a closed pipe.
 static FAILED: Mutex<Option<io::Error>> = Mutex::new(None);
 
-/// Writes one line (the body of `outln!`), control characters other than line breaks escaped:
-/// the summary quotes names from the inputs (the vehicle's, a cycle's phases).
+/// Writes one line of a text summary (the body of `outln!`), every control character escaped,
+/// line breaks too: the summary quotes names from the inputs (the vehicle's, a cycle's phases, a
+/// path), and a name with a line break in it must not print a line of its own.
 pub fn line(args: std::fmt::Arguments) {
-    let text = hevsize::quote::escaped_lines(&args.to_string());
+    write_line(&hevsize::quote::escaped(&args.to_string()));
+}
+
+/// Writes a JSON document (the body of `outjson!`) as it is: JSON escapes the control
+/// characters of its strings itself, and its own line breaks are its layout.
+pub fn json(document: &str) {
+    write_line(document);
+}
+
+fn write_line(text: &str) {
     let mut out = io::stdout().lock();
     if let Err(e) = out
         .write_all(text.as_bytes())

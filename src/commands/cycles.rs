@@ -18,7 +18,7 @@ fn listed(standard: Standard) -> CycleInfo {
 pub fn run(args: &CyclesArgs) -> Result<(), Failure> {
     let list: Vec<CycleInfo> = Standard::ALL.into_iter().map(listed).collect();
     if args.json {
-        outln!("{}", to_json(&rounded_json(&list)));
+        outjson!(to_json(&rounded_json(&list)));
         return Ok(());
     }
     outln!(

@@ -145,7 +145,7 @@ pub fn finish<T: serde::Serialize>(
         errln!("note: {}", hevsize::quote::escaped(note));
     }
     if common.json {
-        outln!("{}", report_json(summary));
+        outjson!(report_json(summary));
         return Ok(None);
     }
     Ok(Some(committed.files))

@@ -127,7 +127,7 @@ pub fn run(args: &SweepArgs) -> Result<(), Failure> {
     out.write(POINTS, &finished.points_csv)?;
     let files = commit(out)?;
     if args.json {
-        outln!("{}", report_json(&manifest));
+        outjson!(report_json(&manifest));
         return Ok(());
     }
     outln!(
@@ -172,7 +172,7 @@ pub fn write_report(
     out.write(FIGURE, front_figure(&finished.figure).as_bytes())?;
     let files = commit(out)?;
     if json {
-        outln!("{}", report_json(summary));
+        outjson!(report_json(summary));
         return Ok(());
     }
     for line in text(command, summary) {

@@ -14,7 +14,7 @@ pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
     let file = args.vehicle.display().to_string();
     let u = understood(&file, &v, cycle.as_ref());
     if args.json {
-        outln!("{}", to_json(&rounded_json(&u)));
+        outjson!(to_json(&rounded_json(&u)));
         return Ok(());
     }
     for line in text(&u) {

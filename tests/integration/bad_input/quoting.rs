@@ -224,3 +224,64 @@ fn a_key_or_table_given_twice_is_named_in_the_message_and_the_json_field() {
         assert_eq!(json["line"].as_u64(), Some(line as u64), "{args:?}: {json}");
     }
 }
+
+#[test]
+fn a_line_break_in_a_name_or_a_path_prints_no_line_of_its_own() {
+    // A vehicle name and an out dir with a line break in them: the text summary printed them
+    // raw, so a line of the summary could be forged ("error: ..."); --json stays valid JSON.
+    let dir = workdir();
+    let p = dir.path();
+    let name_line = shipped("p2_mhev")
+        .lines()
+        .find(|l| l.starts_with("name = "))
+        .expect("the shipped spec names its vehicle")
+        .to_string();
+    fs::write(
+        p.join("nl.toml"),
+        mutate(&name_line, "name = \"P2\\nerror: forged line\""),
+    )
+    .unwrap();
+    let out = "out\nwrote nothing";
+    let text = hevsize()
+        .current_dir(p)
+        .args([
+            "simulate",
+            "--ems",
+            "ice-only",
+            "--vehicle",
+            "nl.toml",
+            "--out",
+            out,
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        text.status.success(),
+        "{}",
+        String::from_utf8_lossy(&text.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&text.stdout);
+    assert!(stdout.contains("P2\\nerror: forged line"), "{stdout}");
+    assert!(stdout.contains("out\\nwrote nothing"), "{stdout}");
+    for line in stdout.lines() {
+        assert!(
+            !line.starts_with("error:") && !line.starts_with("wrote nothing"),
+            "a forged line: {stdout}"
+        );
+    }
+    let json = hevsize()
+        .current_dir(p)
+        .args([
+            "simulate",
+            "--ems",
+            "ice-only",
+            "--vehicle",
+            "nl.toml",
+            "--json",
+        ])
+        .args(["--out", "json-out"])
+        .output()
+        .unwrap();
+    let summary: serde_json::Value = serde_json::from_slice(&json.stdout).expect("valid JSON");
+    assert_eq!(summary["input"]["vehicle_name"], "P2\nerror: forged line");
+}
