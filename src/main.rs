@@ -80,10 +80,14 @@ fn usage_error(e: clap::Error) -> ! {
     if e.use_stderr() && std::env::args_os().any(|a| a == "--json") {
         let message = rendered.lines().next().unwrap_or_default();
         let message = message.strip_prefix("error: ").unwrap_or(message);
-        outln!(
-            "{}",
-            commands::error_json("usage", &quote::escaped(message), None, None, None, 2)
-        );
+        outjson!(commands::error_json(
+            "usage",
+            &quote::escaped(message),
+            None,
+            None,
+            None,
+            2
+        ));
     }
     let _ = stdout::finish();
     if !e.use_stderr() || rendered.lines().all(|l| quote::escaped(l) == l) {

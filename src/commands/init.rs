@@ -3,6 +3,7 @@
 //! it is written. Nothing that exists is replaced.
 
 use std::fs;
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use super::Failure;
@@ -66,8 +67,13 @@ pub fn run(args: &InitArgs) -> Result<(), Failure> {
             return Err(exists(&path));
         }
     }
-    let data_dir = dir.join("data");
-    let data_dir_existed = data_dir.exists();
+    // The directories init makes, deepest first, to take back if it fails.
+    let made_dirs: Vec<PathBuf> = dir
+        .join("data")
+        .ancestors()
+        .take_while(|d| !d.as_os_str().is_empty() && !d.exists())
+        .map(Path::to_path_buf)
+        .collect();
     let mut created = Vec::new();
     let written = DATA
         .iter()
@@ -84,8 +90,8 @@ pub fn run(args: &InitArgs) -> Result<(), Failure> {
         for path in created {
             let _ = fs::remove_file(path);
         }
-        if !data_dir_existed {
-            let _ = fs::remove_dir(&data_dir);
+        for made in made_dirs {
+            let _ = fs::remove_dir(made);
         }
         return Err(e);
     }
@@ -97,11 +103,11 @@ pub fn run(args: &InitArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Whether `path` is a regular file holding `bytes`: read within a limit above every file init
-/// writes, never blocking on a FIFO (`hevsize::input`).
+/// Whether `path` is a regular file holding `bytes`, read as a spec is (every file init writes,
+/// the spec and its data, is a few kB, far below a spec's limit), never blocking on a FIFO
+/// (`hevsize::input`).
 fn holds(path: &Path, bytes: &[u8]) -> bool {
-    hevsize::input::read_bytes(path, hevsize::input::Kind::FuelMap)
-        .is_ok_and(|there| there == bytes)
+    hevsize::input::read_bytes(path, hevsize::input::Kind::Spec).is_ok_and(|there| there == bytes)
 }
 
 fn exists(path: &Path) -> Failure {
@@ -125,13 +131,30 @@ fn write_new(path: &Path, bytes: &[u8]) -> Result<bool, Failure> {
     let name = path
         .file_name()
         .map_or_else(|| "spec".into(), |n| n.to_string_lossy().into_owned());
-    let temp = path.with_file_name(format!(".{name}.init-{}", std::process::id()));
+    let (temp, file) = temporary(path, &name).map_err(fail)?;
     // The temporary goes whatever happens: a full disk leaves nothing behind.
-    let linked = fs::write(&temp, bytes).and_then(|()| fs::hard_link(&temp, path));
+    let linked = (&file)
+        .write_all(bytes)
+        .and_then(|()| fs::hard_link(&temp, path));
+    drop(file);
     let _ = fs::remove_file(&temp);
     match linked {
         Ok(()) => Ok(true),
         Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Err(exists(path)),
         Err(e) => Err(fail(e)),
+    }
+}
+
+/// A new temporary file beside `path`, `.NAME.init-<pid>-<n>`, created exclusively: never a
+/// file or a symbolic link that is there already.
+fn temporary(path: &Path, name: &str) -> std::io::Result<(PathBuf, fs::File)> {
+    let mut n = 0;
+    loop {
+        let temp = path.with_file_name(format!(".{name}.init-{}-{n}", std::process::id()));
+        match fs::OpenOptions::new().write(true).create_new(true).open(&temp) {
+            Ok(file) => return Ok((temp, file)),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && n < 100 => n += 1,
+            Err(e) => return Err(e),
+        }
     }
 }

@@ -291,17 +291,71 @@ fn init_on_a_full_disk_leaves_nothing_behind() {
     let Some(full) = Tmpfs::mount(&dir.path().join("full"), 8) else {
         return;
     };
-    let o = hevsize()
-        .args(["init", "--out"])
-        .arg(full.0.join("van.toml"))
-        .output()
-        .unwrap();
+    // beside the spec, and in directories init has to make (which it takes back too)
+    for out in [full.0.join("van.toml"), full.0.join("sub/deeper/van.toml")] {
+        let o = hevsize().args(["init", "--out"]).arg(&out).output().unwrap();
+        assert_eq!(o.status.code(), Some(EXIT_INVALID), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains("No space left on device"),
+            "{}",
+            stderr(&o)
+        );
+        assert!(names(&full.0).is_empty(), "{:?}", tree(&full.0));
+    }
+}
+
+#[test]
+fn a_read_only_report_file_or_parent_and_a_bind_mount_are_refused_up_front() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    assert_success(&run(&mut simulate("ice-only", &out)), "first");
+    // a report file the user made read-only: kept
+    fs::set_permissions(out.join("summary.toml"), fs::Permissions::from_mode(0o444)).unwrap();
+    assert_refused_and_kept(
+        &out,
+        simulate("ecms", &out),
+        &["made read-only since (summary.toml)"],
+        "a read-only file",
+    );
+    fs::set_permissions(out.join("summary.toml"), fs::Permissions::from_mode(0o644)).unwrap();
+    // a read-only directory to make the out dir in (root too)
+    let locked = dir.path().join("locked");
+    fs::create_dir(&locked).unwrap();
+    fs::set_permissions(&locked, fs::Permissions::from_mode(0o555)).unwrap();
+    let o = run(&mut simulate("ice-only", &locked.join("sub/out")));
     assert_eq!(o.status.code(), Some(EXIT_INVALID), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains("No space left on device"),
+        stderr(&o).contains(&format!(
+            "cannot create a staging directory in {}: it is read-only (mode 555)",
+            locked.display()
+        )),
         "{}",
         stderr(&o)
     );
-    let left: Vec<PathBuf> = tree(&full.0).into_iter().map(|(p, _)| p).collect();
-    assert!(left.is_empty(), "{left:?}");
+    fs::set_permissions(&locked, fs::Permissions::from_mode(0o755)).unwrap();
+    assert!(names(&locked).is_empty());
+    // a bind mount of a directory of the same file system, refused before the run
+    let Some(_root) = Tmpfs::mount(&dir.path().join("unused"), 4) else {
+        return;
+    };
+    let (source, bound) = (dir.path().join("source"), dir.path().join("bound"));
+    fs::create_dir(&source).unwrap();
+    fs::create_dir(&bound).unwrap();
+    let mounted = Command::new("mount")
+        .arg("--bind")
+        .arg(&source)
+        .arg(&bound)
+        .status()
+        .unwrap();
+    assert!(mounted.success());
+    let o = run(&mut simulate("ice-only", &bound));
+    let _ = Command::new("umount").arg(&bound).status();
+    assert_eq!(o.status.code(), Some(EXIT_INVALID), "{}", stderr(&o));
+    assert!(stderr(&o).contains("a bind mount"), "{}", stderr(&o));
+    assert!(
+        !stderr(&o).contains("Device or resource busy"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(names(&source).is_empty());
 }

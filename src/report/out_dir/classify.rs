@@ -22,6 +22,16 @@ pub(super) fn real_target(target: &Path) -> Result<PathBuf, String> {
                 Some(p) if !p.as_os_str().is_empty() => p,
                 _ => Path::new("."),
             };
+            let existing = parent
+                .ancestors()
+                .find(|a| a.is_dir())
+                .unwrap_or(Path::new("."));
+            honours_write_bit(existing).map_err(|why| {
+                format!(
+                    "cannot create a staging directory in {}: {why}",
+                    existing.display()
+                )
+            })?;
             fs::create_dir_all(parent)
                 .map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
             fs::canonicalize(parent)
@@ -42,6 +52,14 @@ pub(super) fn real_target(target: &Path) -> Result<PathBuf, String> {
                 .into(),
         );
     }
+    // The staging directory is made beside it.
+    let parent = real.parent().unwrap_or(Path::new("/"));
+    honours_write_bit(parent).map_err(|why| {
+        format!(
+            "cannot create a staging directory in {}: {why}",
+            parent.display()
+        )
+    })?;
     Ok(real)
 }
 
@@ -103,7 +121,7 @@ fn classify_once(dir: &Path) -> Result<Existing, String> {
     };
     not_a_mount_point(dir, &meta)?;
     if entries.is_empty() {
-        writable(dir, &meta)?;
+        honours_write_bit(dir)?;
         return Ok(Existing::Empty);
     }
     if !entries.iter().any(|e| e == MARKER) {
@@ -143,22 +161,55 @@ fn classify_once(dir: &Path) -> Result<Existing, String> {
         ));
     }
     foreign_or_changed(dir, &meta, &entries, &marker)?;
-    writable(dir, &meta)?;
+    honours_write_bit(dir)?;
     Ok(Existing::Report)
 }
 
-/// Refuses a mount point (a file system of its own, as a container's volume is): a report is
-/// swapped in by renaming, which a mount point refuses.
+/// Refuses a mount point (a file system of its own, as a container's volume is, or a bind
+/// mount): a report is swapped in by renaming, which a mount point refuses.
 fn not_a_mount_point(dir: &Path, meta: &fs::Metadata) -> Result<(), String> {
-    let parent = dir.parent().unwrap_or(Path::new("/"));
-    match fs::symlink_metadata(parent) {
-        Ok(up) if device(&up) != device(meta) => Err(format!(
-            "it is a mount point (a file system of its own), and a report is put in place by \
-             renaming, which a mount point cannot be; give a directory inside it, such as {}",
-            dir.join("report").display()
-        )),
-        _ => Ok(()),
+    if !is_mount_point(dir, meta) {
+        return Ok(());
     }
+    Err(format!(
+        "it is a mount point (a file system of its own, or a bind mount), and a report is put \
+         in place by renaming, which a mount point cannot be; give a directory inside it, such \
+         as {}",
+        dir.join("report").display()
+    ))
+}
+
+/// Whether `dir` is the root of a mount: as the kernel tells it (statx's mount-root attribute,
+/// which a bind mount of a directory of the same file system has too), else by a device other
+/// than its parent's.
+fn is_mount_point(dir: &Path, meta: &fs::Metadata) -> bool {
+    #[cfg(target_os = "linux")]
+    if let Some(root) = statx_mount_root(dir) {
+        return root;
+    }
+    let parent = dir.parent().unwrap_or(Path::new("/"));
+    fs::symlink_metadata(parent).is_ok_and(|up| device(&up) != device(meta))
+}
+
+/// statx(2)'s `STATX_ATTR_MOUNT_ROOT` of `dir`, where the kernel reports it (Linux 5.8 on).
+#[cfg(target_os = "linux")]
+fn statx_mount_root(dir: &Path) -> Option<bool> {
+    use std::os::unix::ffi::OsStrExt as _;
+    let path = std::ffi::CString::new(dir.as_os_str().as_bytes()).ok()?;
+    // SAFETY: a zeroed statx is a valid buffer for the call to fill.
+    let mut buf: libc::statx = unsafe { std::mem::zeroed() };
+    // SAFETY: a NUL-terminated path and a buffer that outlive the call.
+    let r = unsafe {
+        libc::statx(
+            libc::AT_FDCWD,
+            path.as_ptr(),
+            libc::AT_SYMLINK_NOFOLLOW,
+            0,
+            &mut buf,
+        )
+    };
+    let bit = libc::STATX_ATTR_MOUNT_ROOT as u64;
+    (r == 0 && buf.stx_attributes_mask & bit != 0).then_some(buf.stx_attributes & bit != 0)
 }
 
 /// The names in `dir`.
@@ -179,15 +230,17 @@ fn foreign_or_changed(
     let dev = device(meta);
     let mut foreign = Vec::new();
     let mut changed = Vec::new();
+    let mut read_only = Vec::new();
     for name in entries.iter().filter(|e| *e != MARKER) {
         let shown = shown_entry(dir, name);
         match marker.files.iter().find(|f| f.path == *name) {
             None => foreign.push(shown),
             Some(file) if !unchanged(&dir.join(name), file, dev) => changed.push(shown),
+            Some(_) if made_read_only(&dir.join(name)) => read_only.push(shown),
             Some(_) => {}
         }
     }
-    if foreign.is_empty() && changed.is_empty() {
+    if foreign.is_empty() && changed.is_empty() && read_only.is_empty() {
         return Ok(());
     }
     let mut what = Vec::new();
@@ -206,12 +259,30 @@ fn foreign_or_changed(
             names_list(&changed)
         ));
     }
+    if !read_only.is_empty() {
+        what.push(format!(
+            "{} made read-only since ({})",
+            count(read_only.len(), "file", "files"),
+            names_list(&read_only)
+        ));
+    }
     Err(format!(
         "it is a hevsize report, but it holds {}, which replacing it would delete, so hevsize \
          leaves it as it is. Move what you keep out of it (or delete it) and run again, or \
          give another --out",
         what.join(" and ")
     ))
+}
+
+/// Whether a file's mode lacks the owner's write bit: a user's way of keeping it.
+fn made_read_only(path: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt as _;
+        fs::symlink_metadata(path).is_ok_and(|m| m.permissions().mode() & 0o200 == 0)
+    }
+    #[cfg(not(unix))]
+    fs::symlink_metadata(path).is_ok_and(|m| m.permissions().readonly())
 }
 
 /// An entry's name as a message shows it: escaped, a directory with a trailing `/`.
@@ -241,7 +312,8 @@ fn names_list(names: &[String]) -> String {
 
 /// Refuses a directory that its mode makes read-only (whoever runs hevsize, root too) or that
 /// the user may not write to: hevsize honours a `chmod a-w`.
-fn writable(dir: &Path, meta: &fs::Metadata) -> Result<(), String> {
+fn honours_write_bit(dir: &Path) -> Result<(), String> {
+    let meta = fs::metadata(dir).map_err(|e| format!("cannot inspect it: {e}"))?;
     #[cfg(unix)]
     {
         use std::os::unix::ffi::OsStrExt as _;
@@ -249,7 +321,7 @@ fn writable(dir: &Path, meta: &fs::Metadata) -> Result<(), String> {
         let mode = meta.permissions().mode() & 0o7777;
         if mode & 0o200 == 0 {
             return Err(format!(
-                "it is read-only (mode {mode:o}), and hevsize does not replace what is made \
+                "it is read-only (mode {mode:o}), and hevsize does not write where that is made \
                  read-only; make it writable (chmod u+w) or give another --out"
             ));
         }
@@ -263,8 +335,6 @@ fn writable(dir: &Path, meta: &fs::Metadata) -> Result<(), String> {
             ));
         }
     }
-    #[cfg(not(unix))]
-    let _ = dir;
     #[cfg(not(unix))]
     if meta.permissions().readonly() {
         return Err("it is read-only; make it writable or give another --out".into());
