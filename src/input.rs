@@ -124,12 +124,19 @@ fn within(bytes: u64, kind: Kind, when: &str) -> Result<(), InputError> {
     )))
 }
 
-/// Opens a file for reading without blocking on a FIFO swapped in after the check.
-fn open(path: &Path) -> std::io::Result<File> {
+/// Opens a file for reading without blocking on a FIFO swapped in after a look at it; with
+/// `follow_links` false, never through a symbolic link either (`O_NOFOLLOW`), as the report
+/// out dir reads its own files. The caller checks what was opened.
+pub fn open_for_reading(path: &Path, follow_links: bool) -> std::io::Result<File> {
     let mut options = std::fs::OpenOptions::new();
     options.read(true);
     #[cfg(unix)]
-    std::os::unix::fs::OpenOptionsExt::custom_flags(&mut options, libc::O_NONBLOCK);
+    {
+        let no_follow = if follow_links { 0 } else { libc::O_NOFOLLOW };
+        std::os::unix::fs::OpenOptionsExt::custom_flags(&mut options, libc::O_NONBLOCK | no_follow);
+    }
+    #[cfg(not(unix))]
+    let _ = follow_links;
     options.open(path)
 }
 
@@ -139,7 +146,7 @@ pub fn read_bytes(path: &Path, kind: Kind) -> Result<Vec<u8>, InputError> {
     let metadata = std::fs::metadata(path).map_err(io)?;
     regular(&metadata, kind)?;
     within(metadata.len(), kind, "holds")?;
-    let file = open(path).map_err(io)?;
+    let file = open_for_reading(path, true).map_err(io)?;
     // It may have been replaced between the two looks: check what was opened.
     let metadata = file.metadata().map_err(io)?;
     regular(&metadata, kind)?;

@@ -151,7 +151,11 @@ fn temporary(path: &Path, name: &str) -> std::io::Result<(PathBuf, fs::File)> {
     let mut n = 0;
     loop {
         let temp = path.with_file_name(format!(".{name}.init-{}-{n}", std::process::id()));
-        match fs::OpenOptions::new().write(true).create_new(true).open(&temp) {
+        match fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&temp)
+        {
             Ok(file) => return Ok((temp, file)),
             Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && n < 100 => n += 1,
             Err(e) => return Err(e),

@@ -50,7 +50,7 @@ fn dp_fits(steps: usize, soc_points: usize) -> Result<(), ParamError> {
     let nodes = MAX_TABLE_BYTES / BYTES_PER_NODE;
     let mib = |b: f64| b / f64::from(1u32 << 20);
     Err(ParamError(format!(
-        "--ems dp on a cycle of {steps} steps with --soc-points {soc_points} needs a cost-to-go table of {:.0} MiB ({steps} steps x {soc_points} points x {BYTES_PER_NODE} bytes), above the {:.0} MiB limit of the DP: give at most --soc-points {} on this cycle, or a cycle of at most {} steps at {soc_points} points",
+        "--ems dp on a cycle of {steps} steps with --soc-points {soc_points} needs a cost-to-go table of {bytes:.0} bytes ({steps} steps x {soc_points} points x {BYTES_PER_NODE} bytes, {:.1} MiB), above the DP's limit of {MAX_TABLE_BYTES} bytes ({:.0} MiB): give at most --soc-points {} on this cycle, or a cycle of at most {} steps at {soc_points} points",
         mib(bytes),
         mib(MAX_TABLE_BYTES as f64),
         nodes / steps.max(1),

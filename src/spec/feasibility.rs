@@ -116,8 +116,8 @@ fn too_weak(
         c.err(
             "battery.cells_in_parallel",
             format!(
-                "{gives}: a pack of these cells needs at least {:.2} in parallel (or {:.0} in series), or {resistance}",
-                b.cells_in_parallel * factor,
+                "{gives}: a pack of these cells needs at least {:.0} in parallel (or {:.0} in series), or {resistance}",
+                (b.cells_in_parallel * factor - 1e-9).ceil(),
                 (f64::from(b.cells_in_series) * factor).ceil()
             ),
         )

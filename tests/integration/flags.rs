@@ -161,12 +161,13 @@ fn a_dp_table_past_its_limit_is_refused_up_front() {
     says(
         &e,
         &format!(
-            "--ems dp on a cycle of {steps} steps with --soc-points {DEFAULT_SOC_POINTS} needs a cost-to-go table of 256 MiB"
+            "--ems dp on a cycle of {steps} steps with --soc-points {DEFAULT_SOC_POINTS} needs a cost-to-go table of {} bytes",
+            steps * DEFAULT_SOC_POINTS * 8
         ),
     );
     says(
         &e,
-        "above the 256 MiB limit of the DP: give at most --soc-points 400 on this cycle, or a cycle of at most",
+        "above the DP's limit of 268435456 bytes (256 MiB): give at most --soc-points 400 on this cycle, or a cycle of at most 83676 steps",
     );
     // fewer points fit
     let e = refused(
@@ -177,7 +178,7 @@ fn a_dp_table_past_its_limit_is_refused_up_front() {
     );
     says(
         &e,
-        "with --soc-points 4001 needs a cost-to-go table of 2554 MiB",
+        "with --soc-points 4001 needs a cost-to-go table of 2678333416 bytes (83677 steps x 4001 points x 8 bytes, 2554.3 MiB)",
     );
 }
 

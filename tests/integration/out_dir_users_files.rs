@@ -293,7 +293,11 @@ fn init_on_a_full_disk_leaves_nothing_behind() {
     };
     // beside the spec, and in directories init has to make (which it takes back too)
     for out in [full.0.join("van.toml"), full.0.join("sub/deeper/van.toml")] {
-        let o = hevsize().args(["init", "--out"]).arg(&out).output().unwrap();
+        let o = hevsize()
+            .args(["init", "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
         assert_eq!(o.status.code(), Some(EXIT_INVALID), "{}", stderr(&o));
         assert!(
             stderr(&o).contains("No space left on device"),

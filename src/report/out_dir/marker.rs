@@ -200,14 +200,7 @@ pub(super) fn unchanged(path: &Path, file: &Listed, dev: u64) -> bool {
 /// Opens a regular file for reading, never a FIFO or device (which could block or never end)
 /// and never through a symbolic link, even if one is put in its place after a look at it.
 pub(super) fn open_regular(path: &Path) -> io::Result<File> {
-    let mut options = fs::OpenOptions::new();
-    options.read(true);
-    #[cfg(unix)]
-    std::os::unix::fs::OpenOptionsExt::custom_flags(
-        &mut options,
-        libc::O_NOFOLLOW | libc::O_NONBLOCK,
-    );
-    let file = options.open(path)?;
+    let file = crate::input::open_for_reading(path, false)?;
     if !file.metadata()?.is_file() {
         return Err(io::Error::other("not a regular file"));
     }

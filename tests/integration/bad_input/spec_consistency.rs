@@ -235,7 +235,7 @@ fn a_design_the_battery_cannot_drive_is_blamed_on_its_cause() {
             "nominal_voltage_v = 3.7 ",
             "nominal_voltage_v = 1.2 ",
             "battery.cells_in_parallel",
-            "a pack of these cells needs at least 46.23 in parallel (or 61 in series)",
+            "a pack of these cells needs at least 47 in parallel (or 61 in series)",
         )
         .also(vec![("full_voltage_v = 4.1 ", "full_voltage_v = 1.5 ")])
         .at(At::Text("cells_in_parallel = ")),
