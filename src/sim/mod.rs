@@ -79,7 +79,7 @@ pub struct Options {
 /// A step the powertrain could not meet.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error(
-    "trace miss at t = {time_s} s ({speed_kmh:.1} km/h, gear {gear}, shaft {shaft_speed_rpm:.0} rpm): the cycle asks {demand_nm:.1} N m at the shaft but the powertrain has {available_nm:.1} N m ({what})"
+    "trace miss at t = {time_s} s ({speed_kmh:.1} km/h, gear {gear}, shaft {shaft_speed_rpm:.0} rpm): the cycle asks {demand_nm:.1} N m at the shaft, and the powertrain gives {available_nm:.1} N m at most ({what})"
 )]
 pub struct TraceMiss {
     pub time_s: f64,
@@ -270,11 +270,14 @@ fn managed_step(
             None => (Split::OFF, plant::decoupled(step), true, short.s),
         },
         Err(short) => {
-            return Err(plant::miss(
-                step,
-                short.available_nm,
-                "engine full load plus EM envelope within the battery's limits",
-            ));
+            // Within the torque limits, the battery is what no split satisfies.
+            let what = if step.shaft_torque_nm <= short.available_nm {
+                "engine full load plus EM envelope; but no split of the demand between them \
+                 keeps within the battery's current, power and SoC limits"
+            } else {
+                "engine full load plus EM envelope within the battery's limits"
+            };
+            return Err(plant::miss(step, short.available_nm, what));
         }
     };
     let mut outcome = plant::hybrid_step(vehicle, &plant_step, soc, split)?;
