@@ -315,41 +315,27 @@ fn an_empty_curve_name_a_huge_value_and_a_file_level_error_are_told_as_such() {
     );
     let forms = dir.path().join("neither.toml");
     fs::write(&forms, "norm_distance_km = 800\n").unwrap();
-    let run = Command::cargo_bin("hevsize")
-        .unwrap()
-        .args([
-            "capacity",
-            "--json",
-            "--utility-factor",
-            forms.to_str().unwrap(),
-            "--vehicle",
-        ])
-        .arg(crate::shipped_vehicle("p2_phev"))
-        .arg("--out")
-        .arg(dir.path().join("out"))
-        .output()
-        .unwrap();
-    assert_eq!(run.status.code(), Some(2));
-    let error: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    // `capacity --json` under a curve file that is refused: its JSON error object
+    let refused_json = |curve: &Path| {
+        let run = Command::cargo_bin("hevsize")
+            .unwrap()
+            .args(["capacity", "--json", "--utility-factor"])
+            .arg(curve)
+            .arg("--vehicle")
+            .arg(crate::shipped_vehicle("p2_phev"))
+            .arg("--out")
+            .arg(dir.path().join("out"))
+            .output()
+            .unwrap();
+        assert_eq!(run.status.code(), Some(2), "{}", curve.display());
+        serde_json::from_slice::<serde_json::Value>(&run.stdout).unwrap()
+    };
+    let error = refused_json(&forms);
     assert_eq!(error["kind"], "utility_factor");
     assert_eq!(error["field"], serde_json::Value::Null, "{error}");
     assert_eq!(error["line"], serde_json::Value::Null, "{error}");
     // a field's error still names it
-    let run = Command::cargo_bin("hevsize")
-        .unwrap()
-        .args([
-            "capacity",
-            "--json",
-            "--utility-factor",
-            toml.to_str().unwrap(),
-            "--vehicle",
-        ])
-        .arg(crate::shipped_vehicle("p2_phev"))
-        .arg("--out")
-        .arg(dir.path().join("out"))
-        .output()
-        .unwrap();
-    let error: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    let error = refused_json(Path::new(&toml));
     assert_eq!(error["field"], "norm_distance_km", "{error}");
     assert_eq!(error["line"], 1, "{error}");
 }

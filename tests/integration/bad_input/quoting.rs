@@ -241,20 +241,25 @@ fn a_line_break_in_a_name_or_a_path_prints_no_line_of_its_own() {
         mutate(&name_line, "name = \"P2\\nerror: forged line\""),
     )
     .unwrap();
+    // `hevsize simulate --ems ice-only --vehicle nl.toml --out <out> <extra>` in the work dir
+    let simulate = |out: &str, extra: &[&str]| {
+        hevsize()
+            .current_dir(p)
+            .args([
+                "simulate",
+                "--ems",
+                "ice-only",
+                "--vehicle",
+                "nl.toml",
+                "--out",
+                out,
+            ])
+            .args(extra)
+            .output()
+            .unwrap()
+    };
     let out = "out\nwrote nothing";
-    let text = hevsize()
-        .current_dir(p)
-        .args([
-            "simulate",
-            "--ems",
-            "ice-only",
-            "--vehicle",
-            "nl.toml",
-            "--out",
-            out,
-        ])
-        .output()
-        .unwrap();
+    let text = simulate(out, &[]);
     assert!(
         text.status.success(),
         "{}",
@@ -269,19 +274,7 @@ fn a_line_break_in_a_name_or_a_path_prints_no_line_of_its_own() {
             "a forged line: {stdout}"
         );
     }
-    let json = hevsize()
-        .current_dir(p)
-        .args([
-            "simulate",
-            "--ems",
-            "ice-only",
-            "--vehicle",
-            "nl.toml",
-            "--json",
-        ])
-        .args(["--out", "json-out"])
-        .output()
-        .unwrap();
+    let json = simulate("json-out", &["--json"]);
     let summary: serde_json::Value = serde_json::from_slice(&json.stdout).expect("valid JSON");
     assert_eq!(summary["input"]["vehicle_name"], "P2\nerror: forged line");
 }
