@@ -11,7 +11,8 @@ mod common;
 use hevsize::control::equivalence::SPolicy;
 use hevsize::cycle::Cycle;
 use hevsize::demand::Demand;
-use hevsize::sim::{Manager, Options, Run, Start, simulate};
+use hevsize::ems::ecms::{Ecms, EcmsManager};
+use hevsize::sim::{Options, Run, simulate};
 use hevsize::vehicle::Vehicle;
 
 fn main() {
@@ -43,16 +44,17 @@ fn parse(csv: &str) -> Cycle {
 fn run(vehicle: &Vehicle, cycle: &Cycle, demand: &Demand) -> Run {
     let policy = SPolicy::Constant(2.5);
     let soc = vehicle.drive.soc_initial;
-    let start = Start::new(soc, policy.initial_level(soc));
+    let ecms = EcmsManager::new(Ecms::of(vehicle), policy, soc);
     simulate(
         vehicle,
         demand,
         cycle.phases.len(),
-        Manager::Ecms(policy),
-        start,
+        ecms,
+        soc,
         Options::default(),
     )
     .expect("the repeated WLTC runs")
+    .0
 }
 
 #[divan::bench(args = [1, 4, 16], sample_count = 40)]

@@ -6,7 +6,8 @@ mod common;
 
 use hevsize::cycle::Cycle;
 use hevsize::demand::Demand;
-use hevsize::sim::{Manager, Options, Start, simulate};
+use hevsize::ems::ecms::{Ecms, EcmsManager};
+use hevsize::sim::{Options, simulate};
 use hevsize::vehicle::Vehicle;
 use hevsize::wltp::charge_sustaining::charge_sustaining_run;
 
@@ -26,14 +27,14 @@ fn run(file: &str, bencher: divan::Bencher) {
     let (vehicle, cycle, demand) = setup(file);
     let policy = vehicle.drive.ecms.policy;
     let soc = vehicle.drive.soc_initial;
-    let start = Start::new(soc, policy.initial_level(soc));
     bencher.bench(|| {
+        let ecms = EcmsManager::new(Ecms::of(&vehicle), policy, soc);
         simulate(
             &vehicle,
             &demand,
             cycle.phases.len(),
-            Manager::Ecms(policy),
-            start,
+            ecms,
+            soc,
             Options::default(),
         )
         .expect("runs")

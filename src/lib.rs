@@ -19,10 +19,11 @@
 //!   [`sizing::power::run`]
 //!
 //! Data flows one way: spec → vehicle → demand → energy manager and plant (`sim`) → procedures.
-//! The energy manager is a seam: [`ems::EnergyManager`], driven by [`sim::drive`]. Beside the
-//! ECMS ([`ems::ecms::EcmsManager`], its `s` constant, by SoC hysteresis or adaptive:
-//! [`control::adaptive`]) the DP's least-fuel charge-sustaining policy ([`ems::dp`]) runs through
-//! the plant as a replay ([`ems::replay::ReplayManager`]), as one call in [`sizing::dp::run`].
+//! The energy manager is a seam: any [`ems::EnergyManager`] runs through [`sim::simulate`],
+//! which hands it back with its state (the conventional vehicle: [`sim::simulate_conventional`]).
+//! Beside the ECMS ([`ems::ecms::EcmsManager`], its `s` constant, by SoC hysteresis or adaptive:
+//! [`control`]) the DP's least-fuel charge-sustaining policy ([`ems::dp`]) runs through the
+//! plant as a replay ([`ems::replay::ReplayManager`]), as one call in [`sizing::dp::run`].
 //! Nothing in the library prints, reads the clock or touches the terminal.
 
 pub mod control;

@@ -39,7 +39,7 @@
 //! - Forward pass: from the start SoC, each step takes the candidate of least fuel plus
 //!   interpolated cost-to-go at the SoC it actually reaches (ties: the first candidate), so the
 //!   policy follows the plant's SoC rather than the grid's. The splits found are what
-//!   `sim::Manager::Replay` runs through the plant; the replay meets the same SoCs,
+//!   a `ReplayManager` runs through the plant; the replay meets the same SoCs,
 //!   and its fuel is the fuel reported. [`Solution::predicted_fuel_g`] is the backward pass's
 //!   own estimate, which differs by the interpolation.
 //!
@@ -98,7 +98,7 @@ pub struct DpSettings {
 /// The optimal policy for one run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solution {
-    /// One split per step of the demand, for `sim::Manager::Replay`.
+    /// One split per step of the demand, for a `ReplayManager`.
     pub splits: Vec<Split>,
     /// The fuel the forward pass's splits burn, g (what the replay burns).
     pub fuel_g: f64,

@@ -68,6 +68,21 @@ pub fn equivalent_consumption_g_s(fuel_rate_g_s: f64, s: f64, electric_equivalen
     fuel_rate_g_s + s * electric_equivalent_g_s
 }
 
+impl<'a> Ecms<'a> {
+    /// The ECMS of a hybrid vehicle: its engine, EM, battery and settings, and the auxiliaries'
+    /// draw on the battery.
+    pub fn of(vehicle: &'a crate::vehicle::Vehicle) -> Self {
+        let drive = &vehicle.drive;
+        Ecms {
+            engine: &vehicle.engine,
+            motor: &drive.motor,
+            battery: &drive.battery,
+            settings: &drive.ecms,
+            auxiliary_power_w: vehicle.auxiliary.battery_power_w(),
+        }
+    }
+}
+
 impl Ecms<'_> {
     /// The eq. 10 candidates of this vehicle's steps.
     pub fn candidates(&self) -> Candidates<'_> {
@@ -228,15 +243,25 @@ pub struct EcmsManager<'a> {
 }
 
 impl<'a> EcmsManager<'a> {
-    /// The controller `ecms` under `policy`, starting in `level` with the adaptive policy's
-    /// SoC-error integral at `soc_error_integral_s`.
-    pub fn new(ecms: Ecms<'a>, policy: SPolicy, level: Level, soc_error_integral_s: f64) -> Self {
+    /// The controller `ecms` under `policy` for a run from `soc`: in the policy's level for that
+    /// SoC, no SoC error integrated yet.
+    pub fn new(ecms: Ecms<'a>, policy: SPolicy, soc: f64) -> Self {
         EcmsManager {
             ecms,
             policy,
-            level,
-            soc_error_integral_s,
+            level: policy.initial_level(soc),
+            soc_error_integral_s: 0.0,
             current: None,
+        }
+    }
+
+    /// The controller for the next cycle of a test, under `policy` (the same or another): its
+    /// level and SoC-error integral where the last cycle left them, its steps counted anew.
+    pub fn next_cycle(self, policy: SPolicy) -> Self {
+        EcmsManager {
+            policy,
+            current: None,
+            ..self
         }
     }
 }

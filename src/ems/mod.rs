@@ -1,7 +1,7 @@
 //! Energy managers: per-step controllers that split the shaft torque demand between the engine,
 //! the electric machine and the friction brakes. They know nothing of the simulation loop.
 //!
-//! The seam: a manager implements [`EnergyManager`] and the loop (`sim::drive`) asks it for each
+//! The seam: a manager implements [`EnergyManager`] and the loop (`sim::simulate`) asks it for each
 //! step's [`Decision`]. The ECMS ([`ecms::EcmsManager`]) implements it today; the candidate
 //! splits of eq. 10 and their feasibility are shared in [`candidates`] for other managers.
 
@@ -19,6 +19,13 @@ pub trait EnergyManager {
     /// scaled down (the best-effort search when misses are allowed): a manager with state moves
     /// it once per index.
     fn decide(&mut self, index: usize, step: &StepDemand, soc: f64) -> Result<Decision, Shortfall>;
+}
+
+/// A manager borrowed is a manager: a run may drive one that its caller keeps.
+impl<M: EnergyManager + ?Sized> EnergyManager for &mut M {
+    fn decide(&mut self, index: usize, step: &StepDemand, soc: f64) -> Result<Decision, Shortfall> {
+        (**self).decide(index, step, soc)
+    }
 }
 
 /// A manager's answer for one step.

@@ -10,13 +10,10 @@
 
 //!
 //! The loop is here; the plant's step in `plant`, the totals in `totals`. The hybrid's
-//! energy manager is a seam: [`drive`] takes any [`EnergyManager`]; [`simulate`] runs the
-//! built-in ones ([`Manager`]).
+//! energy manager is a seam: [`simulate`] takes any [`EnergyManager`], which owns its state and
+//! is handed back at the end; [`simulate_conventional`] runs the vehicle without one.
 
-use crate::control::{equivalence::SPolicy, level::Level};
 use crate::demand::{Demand, StepDemand};
-use crate::ems::ecms::{Ecms, EcmsManager};
-use crate::ems::replay::ReplayManager;
 use crate::ems::{Decision, EnergyManager, Mode, Split};
 use crate::vehicle::Vehicle;
 
@@ -26,46 +23,12 @@ mod totals;
 pub use totals::{Losses, Totals};
 
 /// The plant a run drives.
-pub enum Plant<'m> {
+enum Plant<'m> {
     /// The conventional vehicle: no EM, the engine always runs (idling at standstill), the
     /// auxiliaries on the alternator.
     Conventional,
     /// The P2 hybrid under an energy manager.
     Hybrid(&'m mut dyn EnergyManager),
-}
-
-/// Which controller runs the powertrain.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Manager<'a> {
-    /// The conventional vehicle: no EM, the engine always runs (idling at standstill), the
-    /// auxiliaries on the alternator.
-    IceOnly,
-    /// The P2 hybrid under ECMS with an `s` policy.
-    Ecms(SPolicy),
-    /// The P2 hybrid on given splits, one per step (a policy found offline, e.g. by
-    /// the DP), through the same plant step as the ECMS's ([`ReplayManager`]).
-    Replay(&'a [Split]),
-}
-
-/// Where a run starts: the SoC, and the ECMS's hysteresis level (paper Figure 8; unused by
-/// the conventional vehicle, carried through unchanged).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Start {
-    pub soc: f64,
-    pub level: Level,
-    /// The adaptive policy's integral of the SoC error, s (zero for the other policies).
-    pub soc_error_integral_s: f64,
-}
-
-impl Start {
-    /// A start at `soc` in `level`, with no SoC error integrated yet.
-    pub fn new(soc: f64, level: Level) -> Self {
-        Start {
-            soc,
-            level,
-            soc_error_integral_s: 0.0,
-        }
-    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -120,100 +83,60 @@ pub struct Run {
     /// Totals per phase of the cycle, in the cycle's phase order.
     pub phases: Vec<Totals>,
     pub totals: Totals,
-    pub start: Start,
-    pub end: Start,
-    /// The least and the greatest equivalence factor the steps ran at (ECMS; `None` for the
-    /// conventional vehicle and an empty cycle), kept whether or not the trace is.
-    pub s_range: Option<(f64, f64)>,
-}
-
-/// What [`drive`] gives: a run without the manager's state.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Drive {
-    pub records: Vec<StepRecord>,
-    /// Totals per phase of the cycle, in the cycle's phase order.
-    pub phases: Vec<Totals>,
-    pub totals: Totals,
-    /// SoC at the end (NaN for the conventional vehicle).
+    /// The SoC at the start and at the end (the conventional vehicle, which has no battery,
+    /// carries the start's through).
+    pub soc_start: f64,
     pub soc_end: f64,
-    /// The least and the greatest `s` the manager's decisions reported (`None` if none did).
+    /// The least and the greatest equivalence factor the steps ran at (the ECMS's; `None` for
+    /// a manager without one, the conventional vehicle and an empty cycle), kept whether or not
+    /// the trace is.
     pub s_range: Option<(f64, f64)>,
 }
 
-/// Runs `demand` (one cycle) through the powertrain under a built-in manager.
-pub fn simulate(
+/// Runs `demand` (one cycle) through the hybrid from `soc` under `manager`, and hands the
+/// manager back with its state at the end (the ECMS its hysteresis level and SoC-error
+/// integral), so that a run can go on where another ended.
+pub fn simulate<M: EnergyManager>(
     vehicle: &Vehicle,
     demand: &Demand,
     phases: usize,
-    manager: Manager<'_>,
-    start: Start,
+    mut manager: M,
+    soc: f64,
     options: Options,
-) -> Result<Run, TraceMiss> {
-    let (run, level, integral_s) = match manager {
-        Manager::IceOnly => {
-            let run = drive(
-                vehicle,
-                demand,
-                phases,
-                Plant::Conventional,
-                start.soc,
-                options,
-            )?;
-            (run, start.level, start.soc_error_integral_s)
-        }
-        Manager::Ecms(policy) => {
-            let mut ecms = EcmsManager::new(
-                ecms_of(vehicle),
-                policy,
-                start.level,
-                start.soc_error_integral_s,
-            );
-            let plant = Plant::Hybrid(&mut ecms);
-            let run = drive(vehicle, demand, phases, plant, start.soc, options)?;
-            (run, ecms.level, ecms.soc_error_integral_s)
-        }
-        Manager::Replay(splits) => {
-            let mut replay = ReplayManager { splits };
-            let plant = Plant::Hybrid(&mut replay);
-            let run = drive(vehicle, demand, phases, plant, start.soc, options)?;
-            (run, start.level, start.soc_error_integral_s)
-        }
-    };
-    Ok(Run {
-        records: run.records,
-        phases: run.phases,
-        totals: run.totals,
-        start,
-        end: Start {
-            soc: run.soc_end,
-            level,
-            soc_error_integral_s: integral_s,
-        },
-        s_range: run.s_range,
-    })
+) -> Result<(Run, M), TraceMiss> {
+    let run = step_through(
+        vehicle,
+        demand,
+        phases,
+        Plant::Hybrid(&mut manager),
+        soc,
+        options,
+    )?;
+    Ok((run, manager))
 }
 
-/// The ECMS of a hybrid vehicle.
-pub fn ecms_of(vehicle: &Vehicle) -> Ecms<'_> {
-    let drive = &vehicle.drive;
-    Ecms {
-        engine: &vehicle.engine,
-        motor: &drive.motor,
-        battery: &drive.battery,
-        settings: &drive.ecms,
-        auxiliary_power_w: vehicle.auxiliary.battery_power_w(),
-    }
+/// Runs `demand` (one cycle) through the conventional vehicle: no EM, the engine always runs
+/// (idling at standstill), the auxiliaries on the alternator; `soc` is carried through.
+pub fn simulate_conventional(
+    vehicle: &Vehicle,
+    demand: &Demand,
+    phases: usize,
+    soc: f64,
+    options: Options,
+) -> Result<Run, TraceMiss> {
+    step_through(vehicle, demand, phases, Plant::Conventional, soc, options)
 }
 
 /// Runs `demand` (one cycle) through `plant`, starting at `soc`: the loop.
-pub fn drive(
+fn step_through(
     vehicle: &Vehicle,
     demand: &Demand,
     phases: usize,
     mut plant: Plant<'_>,
     soc: f64,
     options: Options,
-) -> Result<Drive, TraceMiss> {
+) -> Result<Run, TraceMiss> {
+    let soc_start = soc;
     let mut phase_totals = vec![Totals::default(); phases.max(1)];
     let mut records = Vec::with_capacity(if options.keep_trace {
         demand.steps.len()
@@ -243,10 +166,11 @@ pub fn drive(
         }
     }
     let totals = Totals::sum(&phase_totals);
-    Ok(Drive {
+    Ok(Run {
         records,
         phases: phase_totals,
         totals,
+        soc_start,
         soc_end: soc,
         s_range,
     })

@@ -7,7 +7,8 @@ use serde::Serialize;
 use crate::cycle::Cycle;
 use crate::demand::Demand;
 use crate::ems::dp::{self, DEFAULT_BAND_WH, DpSettings};
-use crate::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
+use crate::ems::replay::ReplayManager;
+use crate::sim::{Options, Run, TraceMiss, simulate};
 use crate::vehicle::Vehicle;
 use crate::wltp::charge_sustaining::{CsCheck, TuneError};
 use crate::wltp::charge_sustaining::{charge_sustaining_run, sustaining_policy};
@@ -83,12 +84,12 @@ pub struct DpRun {
     pub ecms_run: Option<Run>,
 }
 
-/// Solves the DP on `soc_points` SoC points from `start`, replays it and runs the reference.
+/// Solves the DP on `soc_points` SoC points from `soc`, replays it and runs the reference.
 pub fn run(
     vehicle: &Vehicle,
     demand: &Demand,
     cycle: &Cycle,
-    start: Start,
+    soc: f64,
     options: Options,
     soc_points: usize,
 ) -> Result<DpRun, DpRunError> {
@@ -99,18 +100,19 @@ pub fn run(
             band_wh: DEFAULT_BAND_WH,
             end_soc_min,
         };
-        dp::solve(vehicle, demand, start.soc, settings)
-            .map_err(|e| DpRunError::Infeasible(e.to_string()))
+        dp::solve(vehicle, demand, soc, settings).map_err(|e| DpRunError::Infeasible(e.to_string()))
     };
-    let solution = solve(start.soc)?;
-    let replay = Manager::Replay(&solution.splits);
-    let run = simulate(vehicle, demand, phases, replay, start, options)?;
+    let solution = solve(soc)?;
+    let replay = ReplayManager {
+        splits: &solution.splits,
+    };
+    let (run, _) = simulate(vehicle, demand, phases, replay, soc, options)?;
     let check = CsCheck::of_run(&run, demand, cycle);
     if !check.balanced {
         return Err(DpRunError::Infeasible(format!(
             "the DP's policy does not sustain charge: it ends at SoC {:.4} from {:.4}, a battery energy change of {:.1} Wh, above the {:.1} % of the fuel energy the balance criterion allows",
-            run.end.soc,
-            start.soc,
+            run.soc_end,
+            soc,
             check.ress_energy_change_wh,
             100.0 * check.balance_limit
         )));
@@ -118,11 +120,11 @@ pub fn run(
     let fuel_g = run.totals.fuel_g;
     // The reference: the tuned charge-sustaining ECMS from the same SoC, as `power` validates.
     let (ecms, ecms_error, ecms_run) =
-        match charge_sustaining_run(vehicle, cycle, demand, start.soc, true) {
+        match charge_sustaining_run(vehicle, cycle, demand, soc, true) {
             Ok(t) => {
                 let ecms_run = t.run;
                 let fuel = &vehicle.engine.fuel;
-                let policy = sustaining_policy(&vehicle.drive.ecms, start.soc, t.s);
+                let policy = sustaining_policy(&vehicle.drive.ecms, soc, t.s);
                 let reference = EcmsReference {
                     s_policy: policy.name(),
                     s: t.s,
@@ -130,7 +132,7 @@ pub fn run(
                     fuel_g: ecms_run.totals.fuel_g,
                     fuel_l_100km: fuel
                         .l_per_100km(ecms_run.totals.fuel_g, ecms_run.totals.distance_m / 1e3),
-                    soc_final: ecms_run.end.soc,
+                    soc_final: ecms_run.soc_end,
                     charge_sustaining: CsCheck::of_run(&ecms_run, demand, cycle),
                 };
                 (Some(reference), None, Some(ecms_run))
@@ -141,7 +143,7 @@ pub fn run(
     // The gap at equal footing: where the ECMS ends below the start SoC (within the balance
     // allowance), against the DP allowed to end as low.
     let fuel_at_ecms_end_g = match &ecms {
-        Some(e) if e.soc_final < start.soc => Some(solve(e.soc_final)?.fuel_g),
+        Some(e) if e.soc_final < soc => Some(solve(e.soc_final)?.fuel_g),
         Some(_) => Some(fuel_g),
         None => None,
     };
@@ -153,7 +155,7 @@ pub fn run(
         soc_grid_spacing: solution.soc_spacing,
         trajectory_soc_min: solution.soc_range.0,
         trajectory_soc_max: solution.soc_range.1,
-        end_soc_min: start.soc,
+        end_soc_min: soc,
         fuel_g,
         predicted_fuel_g: solution.predicted_fuel_g,
         prediction_difference: solution.predicted_fuel_g / fuel_g - 1.0,

@@ -3,20 +3,17 @@
 
 use crate::cycle::Cycle;
 use crate::demand::Demand;
-use crate::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
+use crate::sim::{Options, Run, TraceMiss, simulate_conventional};
 use crate::vehicle::Vehicle;
 
 /// The ICE-only run of `vehicle` over `cycle` (no battery mass), with its demand.
 pub fn ice_only_run(vehicle: &Vehicle, cycle: &Cycle) -> Result<(Demand, Run), TraceMiss> {
     let demand = Demand::new(vehicle, cycle, 0.0);
-    let soc = vehicle.drive.soc_initial;
-    let start = Start::new(soc, vehicle.drive.ecms.policy.initial_level(soc));
-    let run = simulate(
+    let run = simulate_conventional(
         vehicle,
         &demand,
         cycle.phases.len(),
-        Manager::IceOnly,
-        start,
+        vehicle.drive.soc_initial,
         Options::default(),
     )?;
     Ok((demand, run))

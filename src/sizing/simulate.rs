@@ -11,8 +11,9 @@ use crate::control::equivalence::SPolicy;
 use crate::cycle::Cycle;
 use crate::demand::Demand;
 use crate::ems::dp::{BYTES_PER_NODE, MAX_TABLE_BYTES, MIN_SOC_POINTS, table_bytes};
+use crate::ems::ecms::{Ecms, EcmsManager};
 use crate::quote::show;
-use crate::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
+use crate::sim::{Options, Run, TraceMiss, simulate, simulate_conventional};
 use crate::vehicle::Vehicle;
 use crate::wltp::charge_sustaining::sustaining_policy;
 use crate::wltp::charge_sustaining::{CsCheck, TuneError, balance_fraction, tune_s};
@@ -176,14 +177,16 @@ pub fn run(
         keep_trace: true,
     };
     let mut policy = params.s.map(SPolicy::Constant).unwrap_or(drive.ecms.policy);
-    let start = Start::new(soc, policy.initial_level(soc));
+    // Every run starts in the level of the spec's policy at `soc`, also under the sustaining
+    // policy that may replace it below.
+    let start_level = policy.initial_level(soc);
     let run_with = |p: SPolicy, options: Options| {
-        let manager = if ice_only {
-            Manager::IceOnly
-        } else {
-            Manager::Ecms(p)
-        };
-        simulate(vehicle, &demand, phases, manager, start, options)
+        if ice_only {
+            return simulate_conventional(vehicle, &demand, phases, soc, options);
+        }
+        let mut ecms = EcmsManager::new(Ecms::of(vehicle), p, soc);
+        ecms.level = start_level;
+        simulate(vehicle, &demand, phases, ecms, soc, options).map(|(run, _)| run)
     };
     let mut evaluations = None;
     // Without a fixed `s`, a vehicle that does not deplete by hysteresis is tuned for charge
@@ -202,7 +205,7 @@ pub fn run(
             run,
             report,
             ecms_run,
-        } = dp::run(vehicle, &demand, cycle, start, options, soc_points)?;
+        } = dp::run(vehicle, &demand, cycle, soc, options, soc_points)?;
         return Ok(Simulation {
             input: SimulateInput {
                 ems: "dp",
@@ -211,7 +214,7 @@ pub fn run(
             },
             result: SimResult {
                 soc_initial: Some(soc),
-                soc_final: Some(run.end.soc),
+                soc_final: Some(run.soc_end),
                 s: None,
                 s_tuner_evaluations: None,
                 cycle_energy_kwh: demand.cycle_energy_j() / 3.6e6,
@@ -259,7 +262,7 @@ pub fn run(
         },
         result: SimResult {
             soc_initial: (!ice_only).then_some(soc),
-            soc_final: (!ice_only).then_some(run.end.soc),
+            soc_final: (!ice_only).then_some(run.soc_end),
             s: (!ice_only).then_some(policy.sustaining_s()),
             s_tuner_evaluations: evaluations,
             cycle_energy_kwh: demand.cycle_energy_j() / 3.6e6,

@@ -3,7 +3,8 @@
 use crate::control::equivalence::SPolicy;
 use crate::cycle::Cycle;
 use crate::demand::Demand;
-use crate::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
+use crate::ems::ecms::{Ecms, EcmsManager};
+use crate::sim::{Options, Run, TraceMiss, simulate};
 use crate::sizing::capacity::{MAX_CAPACITY_KWH, MIN_CAPACITY_KWH, evaluate_capacity};
 use crate::sizing::ice_only::ice_only_run;
 use crate::sizing::power::{braking_energy_j, braking_points};
@@ -234,14 +235,8 @@ fn ecms_run(
     policy: SPolicy,
 ) -> Result<Run, TraceMiss> {
     let soc = vehicle.drive.soc_initial;
-    simulate(
-        vehicle,
-        demand,
-        phases,
-        Manager::Ecms(policy),
-        Start::new(soc, policy.initial_level(soc)),
-        Options::default(),
-    )
+    let ecms = EcmsManager::new(Ecms::of(vehicle), policy, soc);
+    simulate(vehicle, demand, phases, ecms, soc, Options::default()).map(|(run, _)| run)
 }
 
 /// Fuel in l/100 km and CO2 in g/km of a run.
@@ -295,7 +290,7 @@ fn plain(vehicle: &Vehicle, cycle: &Cycle) -> Result<Vec<f64>, String> {
         run.totals.distance_m / 1000.0,
         fuel,
         co2,
-        run.end.soc,
+        run.soc_end,
         run.totals.ress_energy_change_wh,
     ])
 }

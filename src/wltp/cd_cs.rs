@@ -32,7 +32,8 @@ use crate::control::settings::EcmsSettings;
 use crate::control::{equivalence::SPolicy, level::Level};
 use crate::cycle::Cycle;
 use crate::demand::Demand;
-use crate::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
+use crate::ems::ecms::{Ecms, EcmsManager};
+use crate::sim::{Options, Run, TraceMiss, simulate};
 use crate::vehicle::Vehicle;
 
 /// The most cycles a test may take before it is called infeasible.
@@ -175,8 +176,8 @@ pub enum CdCsError {
 /// With `keep_trace` the cycles 1..=n+1 keep their per-step traces (for a report); without, only
 /// their totals, and the tuner's passes never keep one, so memory does not grow with the number
 /// of passes or of cycles.
-pub fn run_cd_cs_test(
-    vehicle: &Vehicle,
+pub fn run_cd_cs_test<'v>(
+    vehicle: &'v Vehicle,
     cycle: &Cycle,
     demand: &Demand,
     uf: &UtilityFactor,
@@ -202,38 +203,36 @@ pub fn run_cd_cs_test(
         run
     };
     let base = drive.ecms.policy;
-    let soc = drive.soc_initial;
-    let mut state = Start::new(soc, base.initial_level(soc));
+    // Where the next cycle starts: the SoC, and the controller with its level and integral.
+    let mut state = (
+        drive.soc_initial,
+        EcmsManager::new(Ecms::of(vehicle), base, drive.soc_initial),
+    );
     // Cycles at S_low throughout: independent of S_mid.
     let mut cycles = Vec::new();
     loop {
         if cycles.len() >= MAX_CYCLES {
             return Err(CdCsError::NeverSustains);
         }
-        let run = simulate(vehicle, demand, phases, Manager::Ecms(base), state, traced)?;
+        let (soc, ecms) = state;
+        let (run, after) = simulate(vehicle, demand, phases, ecms.next_cycle(base), soc, traced)?;
         let low = base_low(base);
-        if run.end.level != Level::Low || run.s_range.is_some_and(|r| r != (low, low)) {
+        if after.level != Level::Low || run.s_range.is_some_and(|r| r != (low, low)) {
             break;
         }
-        state = run.end;
+        state = (run.soc_end, after);
         cycles.push(keep(run, &mut peaks_a));
     }
     let transition_start = state;
     let sustaining = sustaining_after_depletion(base, &drive.ecms);
-    let run_with = |s_mid: f64, from: Start, options: Options| {
-        simulate(
-            vehicle,
-            demand,
-            phases,
-            Manager::Ecms(sustaining.with_sustaining_s(s_mid)),
-            from,
-            options,
-        )
+    let run_with = |s_mid: f64, (soc, from): (f64, EcmsManager<'v>), options: Options| {
+        let ecms = from.next_cycle(sustaining.with_sustaining_s(s_mid));
+        simulate(vehicle, demand, phases, ecms, soc, options)
     };
     // Transition and confirmation cycles, both at S_mid.
     let pair = |s_mid: f64, options: Options| -> Result<(Run, Run), TraceMiss> {
-        let transition = run_with(s_mid, transition_start, options)?;
-        let confirmation = run_with(s_mid, transition.end, options)?;
+        let (transition, after) = run_with(s_mid, transition_start, options)?;
+        let (confirmation, _) = run_with(s_mid, (transition.soc_end, after), options)?;
         Ok((transition, confirmation))
     };
     let tuned = tune_s(

@@ -16,7 +16,8 @@ use crate::control::equivalence::SPolicy;
 use crate::control::settings::EcmsSettings;
 use crate::cycle::{Cycle, Standard};
 use crate::demand::Demand;
-use crate::sim::{Manager, Options, Run, Start, Totals, TraceMiss, simulate};
+use crate::ems::ecms::{Ecms, EcmsManager};
+use crate::sim::{Options, Run, Totals, TraceMiss, simulate};
 use crate::vehicle::Vehicle;
 
 /// The break-off criterion's limit on |Delta E_REESS| / E_cycle.
@@ -196,18 +197,12 @@ pub fn charge_sustaining_run(
 ) -> Result<Tuned, TuneError> {
     let settings = &vehicle.drive.ecms;
     let run_at = |s: f64, keep_trace: bool| {
-        let policy = sustaining_policy(settings, soc, s);
-        simulate(
-            vehicle,
-            demand,
-            cycle.phases.len(),
-            Manager::Ecms(policy),
-            Start::new(soc, policy.initial_level(soc)),
-            Options {
-                allow_misses: false,
-                keep_trace,
-            },
-        )
+        let ecms = EcmsManager::new(Ecms::of(vehicle), sustaining_policy(settings, soc, s), soc);
+        let options = Options {
+            allow_misses: false,
+            keep_trace,
+        };
+        simulate(vehicle, demand, cycle.phases.len(), ecms, soc, options).map(|(run, _)| run)
     };
     let tuned = tune_s(
         |s| run_at(s, false),

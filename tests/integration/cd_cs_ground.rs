@@ -69,7 +69,7 @@ fn the_confirmation_cycle_agrees_with_a_standalone_charge_sustaining_run() {
         );
         let pack = v.with_battery(battery_for_capacity(&v.drive.battery, e));
         let demand = Demand::new(&pack, &cycle, pack.drive.battery.mass_kg());
-        let alone = charge_sustaining_run(&pack, &cycle, &demand, confirmation.start.soc, false)
+        let alone = charge_sustaining_run(&pack, &cycle, &demand, confirmation.soc_start, false)
             .expect("the standalone run balances");
         let fuel = &pack.engine.fuel;
         let fc_alone =
@@ -78,7 +78,7 @@ fn the_confirmation_cycle_agrees_with_a_standalone_charge_sustaining_run() {
             (row.fc_cs_l_100km / fc_alone - 1.0).abs() <= 0.015,
             "{e} kWh: FC_CS {:.3} in the test, {fc_alone:.3} alone from SoC {:.4}",
             row.fc_cs_l_100km,
-            confirmation.start.soc
+            confirmation.soc_start
         );
     }
 }

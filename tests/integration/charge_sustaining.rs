@@ -6,7 +6,7 @@
 
 use hevsize::cycle::{Cycle, Standard};
 use hevsize::demand::Demand;
-use hevsize::sim::{Manager, Options, Run, Start, simulate};
+use hevsize::sim::{Options, Run, simulate_conventional};
 use hevsize::vehicle::Vehicle;
 use hevsize::wltp::charge_sustaining::CsCheck;
 use hevsize::wltp::charge_sustaining::charge_sustaining_run;
@@ -88,12 +88,11 @@ fn has_stops(cycle: &Cycle) -> bool {
 /// ice-only`).
 fn conventional_run(v: &Vehicle, cycle: &Cycle, soc: f64) -> Run {
     let conventional = Demand::new(v, cycle, 0.0);
-    simulate(
+    simulate_conventional(
         v,
         &conventional,
         cycle.phases.len(),
-        Manager::IceOnly,
-        Start::new(soc, hevsize::control::level::Level::Mid),
+        soc,
         Options::default(),
     )
     .expect("the engine alone follows the cycle")

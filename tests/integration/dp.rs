@@ -8,7 +8,8 @@ use hevsize::cycle::Cycle;
 use hevsize::demand::Demand;
 use hevsize::ems::dp::candidates::step_candidates;
 use hevsize::ems::dp::{DEFAULT_BAND_WH, DpSettings, Solution, solve};
-use hevsize::sim::{Manager, Options, Run, Start, simulate};
+use hevsize::ems::replay::ReplayManager;
+use hevsize::sim::{Options, Run, simulate};
 use hevsize::vehicle::Vehicle;
 use hevsize::wltp::charge_sustaining::{CsCheck, balance_fraction, tune_s};
 
@@ -46,10 +47,11 @@ pub fn replay(v: &Vehicle, demand: &Demand, cycle: &Cycle, soc: f64, s: &Solutio
         v,
         demand,
         cycle.phases.len(),
-        Manager::Replay(&s.splits),
-        Start::new(soc, hevsize::control::level::Level::Mid),
+        ReplayManager { splits: &s.splits },
+        soc,
         Options::default(),
     )
+    .map(|(run, _)| run)
     .expect("the replay runs")
 }
 
@@ -140,7 +142,7 @@ fn dp_finds_the_brute_force_optimum_of_a_tiny_cycle() {
     let run = replay(&v, &demand, &cycle, soc, &solution);
     assert!((run.totals.fuel_g - best).abs() <= 1e-9 * best);
 
-    assert_eq!(run.end.soc, solution.end_soc);
+    assert_eq!(run.soc_end, solution.end_soc);
     // Charge sustaining costs fuel here: without the end condition the optimum burns less.
     let free = brute_force(&v, &demand, soc, v.drive.battery.soc_min).unwrap();
     assert!(free < best - 1e-3, "free {free} g, sustaining {best} g");
@@ -157,14 +159,13 @@ fn dp_is_never_above_a_balanced_constant_s_ecms_run() {
         let cycle = Cycle::wltc_class3b();
         let demand = Demand::new(&v, &cycle, v.drive.battery.mass_kg());
         let soc = start_soc(stem);
-        let start = Start::new(soc, hevsize::control::level::Level::Mid);
         let ecms = |s: f64| {
-            simulate(
+            crate::ecms_run(
                 &v,
                 &demand,
                 cycle.phases.len(),
-                Manager::Ecms(SPolicy::Constant(s)),
-                start,
+                SPolicy::Constant(s),
+                soc,
                 Options::default(),
             )
         };
@@ -181,13 +182,13 @@ fn dp_is_never_above_a_balanced_constant_s_ecms_run() {
             balanced += 1;
             // The DP's fuel is an upper bound of the optimum that falls as its grid refines; on
             // 801 points it is within the convergence bound of dp_converges_on_its_soc_grid.
-            let solution = dp(&v, &demand, soc, run.end.soc.min(soc), 801);
+            let solution = dp(&v, &demand, soc, run.soc_end.min(soc), 801);
             assert!(
                 solution.fuel_g <= run.totals.fuel_g * (1.0 + GRID_TOLERANCE),
                 "{stem}, s = {s}: DP {} g above the ECMS's {} g (ending at {})",
                 solution.fuel_g,
                 run.totals.fuel_g,
-                run.end.soc
+                run.soc_end
             );
         }
         assert!(balanced >= 3, "{stem}: only {balanced} balanced runs");
@@ -232,11 +233,11 @@ fn dp_sustains_charge_on_the_wltc_and_other_cycles() {
             let check = CsCheck::of_run(&run, &demand, &cycle);
             assert!(check.balanced, "{stem} on {name}: {check:?}");
             assert!(
-                run.end.soc >= soc,
+                run.soc_end >= soc,
                 "{stem} on {name}: ends at {}",
-                run.end.soc
+                run.soc_end
             );
-            assert_eq!(run.end.soc, solution.end_soc, "{stem} on {name}");
+            assert_eq!(run.soc_end, solution.end_soc, "{stem} on {name}");
             // The same fuel, summed by phase in the replay.
             let fuel_diff = (run.totals.fuel_g - solution.fuel_g).abs();
             assert!(fuel_diff < 1e-12 * solution.fuel_g, "{stem} on {name}");
@@ -268,7 +269,7 @@ fn dp_from_the_top_of_the_window_ends_and_balances() {
         // run ends a hair below (within the balance criterion), and at or above a lower target.
         assert!(CsCheck::of_run(&run, &demand, &cycle).balanced, "{target}");
         if target < top {
-            assert!(run.end.soc >= target, "{target}: ends at {}", run.end.soc);
+            assert!(run.soc_end >= target, "{target}: ends at {}", run.soc_end);
         }
     }
 }
@@ -330,12 +331,12 @@ fn every_ecms_decision_is_a_dp_candidate() {
         let demand = Demand::new(&v, &cycle, v.drive.battery.mass_kg());
         let soc = start_soc(stem);
         for s in [0.6, 1.0, 3.0] {
-            let run = simulate(
+            let run = crate::ecms_run(
                 &v,
                 &demand,
                 cycle.phases.len(),
-                Manager::Ecms(SPolicy::Constant(s)),
-                Start::new(soc, hevsize::control::level::Level::Mid),
+                SPolicy::Constant(s),
+                soc,
                 Options {
                     keep_trace: true,
                     ..Options::default()

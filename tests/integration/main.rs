@@ -198,3 +198,18 @@ pub fn assert_uf_at(
         "{what}: UF {phi} at {r_cda_km} km, the curve gives {expected} (within {tolerance})"
     );
 }
+
+/// The hybrid under the ECMS with `policy` over `demand` (`phases` phases) from `soc`: the
+/// run alone, the controller's end state left.
+pub fn ecms_run(
+    v: &hevsize::vehicle::Vehicle,
+    demand: &hevsize::demand::Demand,
+    phases: usize,
+    policy: hevsize::control::equivalence::SPolicy,
+    soc: f64,
+    options: hevsize::sim::Options,
+) -> Result<hevsize::sim::Run, hevsize::sim::TraceMiss> {
+    use hevsize::ems::ecms::{Ecms, EcmsManager};
+    let ecms = EcmsManager::new(Ecms::of(v), policy, soc);
+    hevsize::sim::simulate(v, demand, phases, ecms, soc, options).map(|(run, _)| run)
+}

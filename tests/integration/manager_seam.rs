@@ -6,7 +6,7 @@ use hevsize::control::equivalence::SPolicy;
 use hevsize::cycle::Cycle;
 use hevsize::demand::{Demand, StepDemand};
 use hevsize::ems::{Decision, EnergyManager, Shortfall, Split};
-use hevsize::sim::{Manager, Options, Plant, Start, drive, simulate};
+use hevsize::sim::{Options, simulate};
 
 use super::shipped_vehicle;
 
@@ -29,13 +29,12 @@ fn replaying_the_ecms_splits_gives_the_ecms_run() {
     let demand = Demand::new(&v, &cycle, v.drive.battery.mass_kg());
     let soc = v.drive.soc_initial;
     let policy = SPolicy::Constant(2.5);
-    let start = Start::new(soc, policy.initial_level(soc));
     let options = Options {
         allow_misses: false,
         keep_trace: true,
     };
     let phases = cycle.phases.len();
-    let ecms = simulate(&v, &demand, phases, Manager::Ecms(policy), start, options)
+    let ecms = crate::ecms_run(&v, &demand, phases, policy, soc, options)
         .expect("the mild hybrid meets the WLTC");
     // The trace holds the split: the engine's speed is zero exactly when it is off.
     let splits = ecms
@@ -49,19 +48,14 @@ fn replaying_the_ecms_splits_gives_the_ecms_run() {
         .collect();
     assert!(ecms.records.iter().any(|r| r.engine_speed_rad_s == 0.0));
     assert!(ecms.records.iter().any(|r| r.engine_speed_rad_s > 0.0));
+    // The manager is lent to the run and kept.
     let mut replay = Replay(splits);
-    let replayed = drive(
-        &v,
-        &demand,
-        phases,
-        Plant::Hybrid(&mut replay),
-        soc,
-        options,
-    )
-    .expect("the replayed splits are the ECMS's");
+    let (replayed, _) = simulate(&v, &demand, phases, &mut replay, soc, options)
+        .expect("the replayed splits are the ECMS's");
+    assert_eq!(replay.0.len(), demand.steps.len());
     assert_eq!(replayed.totals, ecms.totals);
     assert_eq!(replayed.phases, ecms.phases);
-    assert_eq!(replayed.soc_end.to_bits(), ecms.end.soc.to_bits());
+    assert_eq!(replayed.soc_end.to_bits(), ecms.soc_end.to_bits());
     assert_eq!(ecms.s_range, Some((2.5, 2.5)));
     // A manager without an equivalence factor: the trace's s is NaN and there is no s range.
     assert_eq!(replayed.s_range, None);

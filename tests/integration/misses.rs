@@ -5,7 +5,7 @@
 use hevsize::control::equivalence::SPolicy;
 use hevsize::cycle::Cycle;
 use hevsize::demand::{Demand, StepKind};
-use hevsize::sim::{Manager, Options, Run, Start, simulate};
+use hevsize::sim::{Options, Run, simulate_conventional};
 use hevsize::vehicle::Vehicle;
 
 use super::shipped_vehicle;
@@ -14,22 +14,23 @@ fn mild_hybrid() -> Vehicle {
     hevsize::spec::load(&shipped_vehicle("p2_mhev")).expect("the shipped spec loads")
 }
 
-/// Runs `cycle` with misses allowed, under ECMS at s = 2.5 or ICE-only, keeping the trace.
-fn run(v: &Vehicle, cycle: &Cycle, manager: Manager<'_>) -> (Run, Demand) {
-    let battery_mass_kg = match manager {
-        Manager::IceOnly => 0.0,
-        Manager::Ecms(_) | Manager::Replay(_) => v.drive.battery.mass_kg(),
-    };
+/// Runs `cycle` with misses allowed, under ECMS at s = 2.5 (`ecms`) or ICE-only, keeping the
+/// trace.
+fn run(v: &Vehicle, cycle: &Cycle, ecms: bool) -> (Run, Demand) {
+    let battery_mass_kg = if ecms { v.drive.battery.mass_kg() } else { 0.0 };
     let demand = Demand::new(v, cycle, battery_mass_kg);
     let soc = v.drive.soc_initial;
-    let start = Start::new(soc, SPolicy::Constant(2.5).initial_level(soc));
     let options = Options {
         allow_misses: true,
         keep_trace: true,
     };
-    let run = simulate(v, &demand, cycle.phases.len(), manager, start, options)
-        .expect("with misses allowed the run ends");
-    (run, demand)
+    let phases = cycle.phases.len();
+    let run = if ecms {
+        crate::ecms_run(v, &demand, phases, SPolicy::Constant(2.5), soc, options)
+    } else {
+        simulate_conventional(v, &demand, phases, soc, options)
+    };
+    (run.expect("with misses allowed the run ends"), demand)
 }
 
 /// Traction steps whose delivered shaft torque (engine plus EM, from the trace) falls short of
@@ -45,16 +46,14 @@ fn short_traction_steps(run: &Run, demand: &Demand) -> usize {
         .count()
 }
 
-const ECMS: Manager = Manager::Ecms(SPolicy::Constant(2.5));
-
 /// Runs `cycle` under ICE-only and ECMS with misses allowed and checks that the ECMS counts its
 /// misses as the conventional vehicle does: ICE-only misses more than `ice_at_least` steps; the
 /// EM adds its torque to the engine's, so the hybrid misses fewer, but not many fewer (at least
 /// 80 %); every counted miss is a step that delivered less than asked, and no other; the energy
 /// balance closes.
 fn counts_like_the_conventional_vehicle(v: &Vehicle, cycle: &Cycle, ice_at_least: usize) {
-    let (ice, _) = run(v, cycle, Manager::IceOnly);
-    let (ecms, demand) = run(v, cycle, ECMS);
+    let (ice, _) = run(v, cycle, false);
+    let (ecms, demand) = run(v, cycle, true);
     let (n_ice, n_ecms) = (ice.totals.trace_misses, ecms.totals.trace_misses);
     assert!(n_ice > ice_at_least, "ICE-only counts {n_ice}");
     assert!(

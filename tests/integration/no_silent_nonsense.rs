@@ -4,7 +4,7 @@
 
 use hevsize::cycle::Cycle;
 use hevsize::demand::Demand;
-use hevsize::sim::{Manager, Options, Start, simulate};
+use hevsize::sim::{Options, simulate_conventional};
 use hevsize::sizing::power::validation::validate;
 use hevsize::sizing::power::{braking_points, recovered_energy_share};
 use hevsize::vehicle::Vehicle;
@@ -18,15 +18,8 @@ fn shipped(stem: &str) -> Vehicle {
 /// The ICE-only fuel and braking points of `v` on the WLTC, as `power` takes them.
 fn ice_only(v: &Vehicle, cycle: &Cycle) -> (f64, Vec<hevsize::sizing::power::BrakingPoint>) {
     let demand = Demand::new(v, cycle, 0.0);
-    let run = simulate(
-        v,
-        &demand,
-        cycle.phases.len(),
-        Manager::IceOnly,
-        Start::new(0.5, hevsize::control::level::Level::Mid),
-        Options::default(),
-    )
-    .unwrap();
+    let run =
+        simulate_conventional(v, &demand, cycle.phases.len(), 0.5, Options::default()).unwrap();
     let l_100km = 100.0 * v.engine.fuel.litres(run.totals.fuel_g) / (run.totals.distance_m / 1e3);
     (l_100km, braking_points(&demand))
 }
@@ -42,7 +35,7 @@ fn validation_of_the_plug_in_starts_mid_window_and_recovers_what_eq13_says() {
     for kw in [10.0, 28.0, 40.0] {
         let checked = validate(&v, &cycle, kw * 1e3, w0, None, ice_l, &points).unwrap();
         // The middle of the 15-95 % window.
-        assert!((checked.run.start.soc - 0.55).abs() < 1e-12, "{kw} kW");
+        assert!((checked.run.soc_start - 0.55).abs() < 1e-12, "{kw} kW");
         let row = &checked.row;
         assert_eq!(
             row.recovered_share_eq13,

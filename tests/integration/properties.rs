@@ -27,7 +27,7 @@ use hevsize::powertrain::battery::{Battery, Cell, PowerLimit};
 use hevsize::powertrain::motor::Motor;
 use hevsize::powertrain::road::{Body, RoadLoad};
 use hevsize::powertrain::transmission::Converter;
-use hevsize::sim::{Manager, Options, Run, Start, TraceMiss, simulate};
+use hevsize::sim::{Options, Run, TraceMiss, simulate_conventional};
 use hevsize::sizing::power::{BrakingPoint, recovered_energy_share};
 use hevsize::table::{Table1, Table2};
 use hevsize::vehicle::{Auxiliary, Vehicle};
@@ -577,20 +577,12 @@ fn perturbed(case: &VehicleCase) -> Vehicle {
 fn run_ecms(v: &Vehicle, policy: SPolicy, keep_trace: bool) -> Result<Run, TraceMiss> {
     let cycle = wltc();
     let soc = v.drive.soc_initial;
-    let start = Start::new(soc, policy.initial_level(soc));
     let demand = Demand::new(v, cycle, v.drive.battery.mass_kg());
     let options = Options {
         allow_misses: true,
         keep_trace,
     };
-    simulate(
-        v,
-        &demand,
-        cycle.phases.len(),
-        Manager::Ecms(policy),
-        start,
-        options,
-    )
+    crate::ecms_run(v, &demand, cycle.phases.len(), policy, soc, options)
 }
 
 fn policy_of(v: &Vehicle, case: &VehicleCase) -> SPolicy {
@@ -621,8 +613,8 @@ proptest! {
         let cycle = wltc();
         let conventional = Demand::new(&v, cycle, 0.0);
         let options = Options { allow_misses: true, keep_trace: false };
-        let start = run.start;
-        let run = simulate(&v, &conventional, cycle.phases.len(), Manager::IceOnly, start, options);
+        let soc = run.soc_start;
+        let run = simulate_conventional(&v, &conventional, cycle.phases.len(), soc, options);
         prop_assert!(run.is_ok(), "ICE-only: {:?}", run.err());
         let e = run.unwrap().totals.energy_balance_error();
         prop_assert!(e.abs() < 1e-9, "ICE-only energy balance error {e:e}");
@@ -646,7 +638,7 @@ proptest! {
 /// A step at zero EM torque may drift out: the auxiliaries and the idle losses of a spinning
 /// machine draw on the battery in braking and at standstill whatever the controller decides.
 fn soc_window_breach(run: &Run, b: &Battery, slack: f64) -> Option<String> {
-    let mut before = run.start.soc;
+    let mut before = run.soc_start;
     for r in &run.records {
         let further_out =
             (r.soc < b.soc_min && r.soc < before) || (r.soc > b.soc_max && r.soc > before);

@@ -6,7 +6,7 @@ use hevsize::control::equivalence::SPolicy;
 use hevsize::cycle::Cycle;
 use hevsize::demand::Demand;
 use hevsize::ems::Mode;
-use hevsize::sim::{Manager, Options, Run, Start, simulate};
+use hevsize::sim::{Options, Run};
 use hevsize::vehicle::Vehicle;
 
 use super::shipped_vehicle;
@@ -27,20 +27,12 @@ fn idle_cycle(seconds: usize) -> Cycle {
 fn run(v: &Vehicle, cycle: &Cycle, soc: f64, s: f64) -> Run {
     let policy = SPolicy::Constant(s);
     let demand = Demand::new(v, cycle, v.drive.battery.mass_kg());
-    let start = Start::new(soc, policy.initial_level(soc));
     let options = Options {
         allow_misses: false,
         keep_trace: true,
     };
-    simulate(
-        v,
-        &demand,
-        cycle.phases.len(),
-        Manager::Ecms(policy),
-        start,
-        options,
-    )
-    .expect("the run follows its cycle")
+    crate::ecms_run(v, &demand, cycle.phases.len(), policy, soc, options)
+        .expect("the run follows its cycle")
 }
 
 fn lowest_soc(run: &Run) -> f64 {
@@ -109,7 +101,7 @@ fn both_vehicles_keep_their_floor_on_the_wltc_from_it() {
         let b = &v.drive.battery;
         let r = run(&v, &Cycle::wltc_class3b(), b.soc_min, 0.0);
         let slack = one_step_of_auxiliaries(&v);
-        let mut before = r.start.soc;
+        let mut before = r.soc_start;
         let candidate_step = |w: f64| {
             2.0 * v.drive.motor.max_torque_nm(w) / (v.drive.ecms.torque_grid_points - 1) as f64
         };

@@ -168,7 +168,7 @@ fn the_unsharded_report_holds_every_point_once_sorted_by_id() {
 fn a_row_holds_what_the_library_computes_for_its_edited_spec() {
     use hevsize::cycle::Cycle;
     use hevsize::demand::Demand;
-    use hevsize::sim::{Manager, Options, Start, simulate};
+    use hevsize::sim::Options;
     let (_keep, _, whole) = unsharded();
     let csv = fs::read_to_string(whole.join("points.csv")).unwrap();
     let row: Vec<&str> = csv
@@ -192,12 +192,12 @@ fn a_row_holds_what_the_library_computes_for_its_edited_spec() {
     let demand = Demand::new(&v, &cycle, v.drive.battery.mass_kg());
     let policy = v.drive.ecms.policy;
     let soc = v.drive.soc_initial;
-    let run = simulate(
+    let run = crate::ecms_run(
         &v,
         &demand,
         cycle.phases.len(),
-        Manager::Ecms(policy),
-        Start::new(soc, policy.initial_level(soc)),
+        policy,
+        soc,
         Options::default(),
     )
     .unwrap();
@@ -206,7 +206,7 @@ fn a_row_holds_what_the_library_computes_for_its_edited_spec() {
     assert_eq!(row[11].parse::<f64>().unwrap(), written("co2_g_km", co2));
     assert_eq!(
         row[12].parse::<f64>().unwrap(),
-        written("soc_end", run.end.soc)
+        written("soc_end", run.soc_end)
     );
 }
 

@@ -182,7 +182,7 @@ pub fn estimate(
 /// Sizes the capacity for `target_g_km` under the curve `uf` from `tentative_kwh`, never above
 /// `max_kwh`, on the tests of `tests`: eq. 5 repeated until within 1 g/km, then the pack of
 /// whole strings that holds that capacity, strings added while it is above the target; where
-/// either fails, the search on the verified CO2 ([`Search::smallest_meeting`]).
+/// either fails, the search on the verified CO2 (`Search::smallest_meeting`).
 pub fn size_for_target(
     tests: &mut Tests,
     uf: &UtilityFactor,

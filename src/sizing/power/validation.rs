@@ -6,15 +6,13 @@ use super::{
     BatteryNeed, BrakingPoint, battery_need, braking_energy_j, braking_points,
     recovered_energy_share,
 };
-use crate::control::equivalence::SPolicy;
 use crate::cycle::Cycle;
 use crate::demand::Demand;
 use crate::powertrain::RPM_TO_RAD_S;
-use crate::sim::{Manager, Options, Run, Start, simulate};
+use crate::sim::Run;
 use crate::sizing::pack::{PackDesign, design_pack};
 use crate::vehicle::Vehicle;
-use crate::wltp::charge_sustaining::sustaining_policy;
-use crate::wltp::charge_sustaining::{CsCheck, TuneError, balance_fraction, tune_s};
+use crate::wltp::charge_sustaining::{CsCheck, TuneError, charge_sustaining_run};
 
 /// An EM of `max_power_w` and `base_speed_rad_s` from the vehicle's EM design, the battery
 /// its currents need, and the vehicle that carries both.
@@ -145,36 +143,15 @@ pub fn validate(
     let design = design(base, max_power_w, base_speed_rad_s, efficiency)?;
     let v = &design.vehicle;
     let demand = Demand::new(v, cycle, v.drive.battery.mass_kg());
-    let phases = cycle.phases.len();
     let battery = &v.drive.battery;
     let soc = 0.5 * (battery.soc_min + battery.soc_max);
-    let start = |policy: SPolicy| Start::new(soc, policy.initial_level(soc));
-    let run_at = |s: f64, keep_trace: bool| {
-        let policy = sustaining_policy(&v.drive.ecms, soc, s);
-        simulate(
-            v,
-            &demand,
-            phases,
-            Manager::Ecms(policy),
-            start(policy),
-            Options {
-                allow_misses: false,
-                keep_trace,
-            },
-        )
-    };
-    let tune_err = |source: TuneError| ValidationError::Tune {
-        power_kw: max_power_w / 1e3,
-        source,
-    };
-    let tuned = tune_s(
-        |s| run_at(s, false),
-        v.drive.ecms.s_search_min,
-        v.drive.ecms.s_search_max,
-        balance_fraction(cycle),
-    )
-    .map_err(tune_err)?;
-    let run = run_at(tuned.s, true).map_err(|e| tune_err(TuneError::Miss(e)))?;
+    let tuned = charge_sustaining_run(v, cycle, &demand, soc, true).map_err(|source| {
+        ValidationError::Tune {
+            power_kw: max_power_w / 1e3,
+            source,
+        }
+    })?;
+    let run = tuned.run;
     let fuel = &v.engine.fuel;
     let km = run.totals.distance_m / 1000.0;
     let fuel_l_100km = fuel.l_per_100km(run.totals.fuel_g, km);
