@@ -9,7 +9,7 @@ use hevsize::demand::Demand;
 use hevsize::ems::ecms::{Ecms, EcmsManager};
 use hevsize::sim::{Options, simulate};
 use hevsize::vehicle::Vehicle;
-use hevsize::wltp::charge_sustaining::charge_sustaining_run;
+use hevsize::wltp::sustain::charge_sustaining_run;
 
 fn main() {
     divan::main();

@@ -11,7 +11,7 @@ use crate::ems::replay::ReplayManager;
 use crate::sim::{Options, Run, TraceMiss, simulate};
 use crate::vehicle::Vehicle;
 use crate::wltp::charge_sustaining::{CsCheck, TuneError};
-use crate::wltp::charge_sustaining::{charge_sustaining_run, sustaining_policy};
+use crate::wltp::sustain::{charge_sustaining_run, sustaining_policy};
 
 /// The SoC grid points of `--soc-points` unless given.
 pub const DEFAULT_SOC_POINTS: usize = 401;

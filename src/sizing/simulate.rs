@@ -15,8 +15,9 @@ use crate::ems::ecms::{Ecms, EcmsManager};
 use crate::quote::show;
 use crate::sim::{Options, Run, TraceMiss, simulate, simulate_conventional};
 use crate::vehicle::Vehicle;
-use crate::wltp::charge_sustaining::sustaining_policy;
-use crate::wltp::charge_sustaining::{CsCheck, TuneError, balance_fraction, tune_s};
+use crate::wltp::charge_sustaining::{CsCheck, TuneError, balance_fraction};
+use crate::wltp::sustain::sustain;
+use crate::wltp::sustain::sustaining_policy;
 
 /// The largest equivalence factor `--s`: at 100 the ECMS prices electric energy a hundred times
 /// above fuel and never uses the EM; the tuners search far below.
@@ -231,12 +232,11 @@ pub fn run(
             keep_trace: false,
             ..options
         };
-        let tuned = tune_s(
-            |s| run_with(policy.with_sustaining_s(s), quick),
-            drive.ecms.s_search_min,
-            drive.ecms.s_search_max,
-            balance_fraction(cycle),
-        )
+        let mut start = EcmsManager::new(Ecms::of(vehicle), policy, soc);
+        start.level = start_level;
+        let tuned = sustain(&start, balance_fraction(cycle), |ecms| {
+            simulate(vehicle, &demand, phases, ecms, soc, quick).map(|(run, _)| run)
+        })
         .map_err(|e| match (e, policy) {
             (
                 TuneError::NotBracketed {
@@ -250,7 +250,7 @@ pub fn run(
             },
             (other, _) => other.into(),
         })?;
-        policy = policy.with_sustaining_s(tuned.s);
+        policy = tuned.manager.policy;
         evaluations = Some(tuned.evaluations);
     }
     let run = run_with(policy, options)?;

@@ -9,7 +9,7 @@ use crate::sizing::capacity::{MAX_CAPACITY_KWH, MIN_CAPACITY_KWH, evaluate_capac
 use crate::sizing::ice_only::ice_only_run;
 use crate::sizing::power::{braking_energy_j, braking_points};
 use crate::vehicle::Vehicle;
-use crate::wltp::charge_sustaining::charge_sustaining_run;
+use crate::wltp::sustain::charge_sustaining_run;
 use crate::wltp::utility_factor::UtilityFactor;
 
 /// The evaluation of a plan. A new one (a DP energy manager) is a new variant here with its

@@ -24,8 +24,9 @@
 
 use serde::Serialize;
 
-use super::charge_sustaining::{CsCheck, balance_fraction, tune_s};
+use super::charge_sustaining::{CsCheck, balance_fraction};
 use super::ovc::{charge_depleting_range_km, equivalent_all_electric_range_km, weighted_value};
+use super::sustain::sustain;
 use super::utility_factor::UtilityFactor;
 use crate::control::adaptive::Adaptive;
 use crate::control::settings::EcmsSettings;
@@ -223,30 +224,27 @@ pub fn run_cd_cs_test<'v>(
         state = (run.soc_end, after);
         cycles.push(keep(run, &mut peaks_a));
     }
-    let transition_start = state;
-    let sustaining = sustaining_after_depletion(base, &drive.ecms);
-    let run_with = |s_mid: f64, (soc, from): (f64, EcmsManager<'v>), options: Options| {
-        let ecms = from.next_cycle(sustaining.with_sustaining_s(s_mid));
-        simulate(vehicle, demand, phases, ecms, soc, options)
-    };
-    // Transition and confirmation cycles, both at S_mid.
-    let pair = |s_mid: f64, options: Options| -> Result<(Run, Run), TraceMiss> {
-        let (transition, after) = run_with(s_mid, transition_start, options)?;
-        let (confirmation, _) = run_with(s_mid, (transition.soc_end, after), options)?;
+    // The transition cycle starts where the depleting ones ended, under the sustaining policy.
+    let (transition_soc, depleted) = state;
+    let start = depleted.next_cycle(sustaining_after_depletion(base, &drive.ecms));
+    // Transition and confirmation cycles, both at the manager's S_mid.
+    let pair = |ecms: EcmsManager<'v>, options: Options| -> Result<(Run, Run), TraceMiss> {
+        let (transition, after) = simulate(vehicle, demand, phases, ecms, transition_soc, options)?;
+        let next = after.next_cycle(after.policy);
+        let (confirmation, _) =
+            simulate(vehicle, demand, phases, next, transition.soc_end, options)?;
         Ok((transition, confirmation))
     };
-    let tuned = tune_s(
-        |s| pair(s, quick).map(|(_, c)| c),
-        drive.ecms.s_search_min,
-        drive.ecms.s_search_max,
-        balance_fraction(cycle),
-    )
+    // S_mid tuned on the confirmation cycle's balance (the one charge-sustaining procedure).
+    let tuned = sustain(&start, balance_fraction(cycle), |m| {
+        pair(m, quick).map(|(_, c)| c)
+    })
     .map_err(|e| match e {
         super::charge_sustaining::TuneError::Miss(m) => CdCsError::Miss(m),
         other => CdCsError::Tune(other.to_string()),
     })?;
-    let (s_mid, evaluations) = (tuned.s, tuned.evaluations);
-    let (transition, confirmation) = pair(s_mid, traced)?;
+    let (s_mid, evaluations) = (tuned.manager.policy.sustaining_s(), tuned.evaluations);
+    let (transition, confirmation) = pair(tuned.manager, traced)?;
     cycles.push(keep(transition, &mut peaks_a));
     cycles.push(keep(confirmation, &mut peaks_a));
     let peak_em_current_a = peaks_a.iter().copied().fold(0.0, f64::max);

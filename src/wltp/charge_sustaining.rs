@@ -11,14 +11,9 @@
 //! policy, by steps where the ECMS changes its choices under a constant one.
 
 use super::balance_search::{Found, Probe, find_balance};
-use crate::control::adaptive::Adaptive;
-use crate::control::equivalence::SPolicy;
-use crate::control::settings::EcmsSettings;
 use crate::cycle::{Cycle, Standard};
 use crate::demand::Demand;
-use crate::ems::ecms::{Ecms, EcmsManager};
-use crate::sim::{Options, Run, Totals, TraceMiss, simulate};
-use crate::vehicle::Vehicle;
+use crate::sim::{Run, Totals, TraceMiss};
 
 /// The break-off criterion's limit on |Delta E_REESS| / E_cycle.
 pub const BREAK_OFF_FRACTION: f64 = 0.04;
@@ -168,55 +163,6 @@ pub fn tune_s(
             change_at_max_wh: at_max.change_wh,
         }),
     }
-}
-
-/// The policy of a charge-sustaining run from `soc` at sustaining factor `s`: the adaptive
-/// policy around that SoC when the vehicle gives adaptive gains, else the constant `s` (which
-/// may find no balance where the ECMS's choices jump, as on a steady cycle).
-pub fn sustaining_policy(settings: &EcmsSettings, soc: f64, s: f64) -> SPolicy {
-    match settings.adaptive_gains {
-        Some(gains) => SPolicy::Adaptive(Adaptive {
-            s0: s,
-            gains,
-            soc_ref: soc,
-            deplete_s: None,
-        }),
-        None => SPolicy::Constant(s),
-    }
-}
-
-/// The charge-sustaining run of `vehicle` over `demand` (one `cycle`) from `soc`: the
-/// [`sustaining_policy`] with its factor tuned by [`tune_s`] within the vehicle's search range,
-/// the run kept with its trace when `keep_trace`.
-pub fn charge_sustaining_run(
-    vehicle: &Vehicle,
-    cycle: &Cycle,
-    demand: &Demand,
-    soc: f64,
-    keep_trace: bool,
-) -> Result<Tuned, TuneError> {
-    let settings = &vehicle.drive.ecms;
-    let run_at = |s: f64, keep_trace: bool| {
-        let ecms = EcmsManager::new(Ecms::of(vehicle), sustaining_policy(settings, soc, s), soc);
-        let options = Options {
-            allow_misses: false,
-            keep_trace,
-        };
-        simulate(vehicle, demand, cycle.phases.len(), ecms, soc, options).map(|(run, _)| run)
-    };
-    let tuned = tune_s(
-        |s| run_at(s, false),
-        settings.s_search_min,
-        settings.s_search_max,
-        balance_fraction(cycle),
-    )?;
-    if !keep_trace {
-        return Ok(tuned);
-    }
-    Ok(Tuned {
-        run: run_at(tuned.s, true)?,
-        ..tuned
-    })
 }
 
 #[cfg(test)]

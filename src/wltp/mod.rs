@@ -5,4 +5,5 @@ pub mod balance_search;
 pub mod cd_cs;
 pub mod charge_sustaining;
 pub mod ovc;
+pub mod sustain;
 pub mod utility_factor;

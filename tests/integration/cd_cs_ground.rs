@@ -8,7 +8,7 @@ use hevsize::cycle::Cycle;
 use hevsize::demand::Demand;
 use hevsize::sizing::capacity::{battery_for_capacity, evaluate_capacity, linear_fit};
 use hevsize::vehicle::Vehicle;
-use hevsize::wltp::charge_sustaining::charge_sustaining_run;
+use hevsize::wltp::sustain::charge_sustaining_run;
 use hevsize::wltp::utility_factor::UtilityFactor;
 
 use super::shipped_vehicle;

@@ -9,7 +9,7 @@ use hevsize::demand::Demand;
 use hevsize::sim::{Options, Run, simulate_conventional};
 use hevsize::vehicle::Vehicle;
 use hevsize::wltp::charge_sustaining::CsCheck;
-use hevsize::wltp::charge_sustaining::charge_sustaining_run;
+use hevsize::wltp::sustain::charge_sustaining_run;
 
 use super::shipped_vehicle;
 

@@ -67,3 +67,88 @@ fn replaying_the_ecms_splits_gives_the_ecms_run() {
         );
     }
 }
+
+/// A rule-based strategy, written here and nowhere in the library: a thermostat on the SoC.
+/// Above `soc_on` the EM drives alone where it can, below it the engine takes the whole
+/// demand; braking recovers all the EM takes, and a step with the converter open or at rest
+/// leaves engine and EM off.
+#[derive(Clone, Copy)]
+struct Thermostat<'a> {
+    ecms: hevsize::ems::ecms::Ecms<'a>,
+    soc_on: f64,
+}
+
+impl EnergyManager for Thermostat<'_> {
+    fn decide(&mut self, _: usize, step: &StepDemand, soc: f64) -> Result<Decision, Shortfall> {
+        use hevsize::demand::StepKind;
+        use hevsize::powertrain::transmission::Converter;
+        let candidates = self.ecms.candidates();
+        let split = match step.kind {
+            _ if step.converter == Converter::Open => Split::OFF,
+            StepKind::Standstill => Split::OFF,
+            StepKind::Braking => Split {
+                em_torque_nm: candidates.regen_em_torques_nm(step).next().unwrap_or(0.0),
+                ..Split::OFF
+            },
+            StepKind::Traction => match candidates.electric(step) {
+                Some(electric) if soc > self.soc_on => electric,
+                _ => Split {
+                    engine_on: true,
+                    engine_torque_nm: step.shaft_torque_nm,
+                    em_torque_nm: 0.0,
+                },
+            },
+        };
+        Ok(Decision { split, s: None })
+    }
+}
+
+/// It has nothing to tune: the charge-sustaining procedure runs it as it is.
+impl hevsize::wltp::sustain::Sustaining for Thermostat<'_> {
+    fn tuning_range(&self) -> Option<(f64, f64)> {
+        None
+    }
+
+    fn tuned(&self, _: f64) -> Self {
+        *self
+    }
+}
+
+#[test]
+fn a_rule_based_manager_runs_through_simulate_and_the_charge_sustaining_procedure() {
+    let v = hevsize::spec::load(&shipped_vehicle("p2_phev")).expect("the shipped spec loads");
+    let cycle = Cycle::wltc_class3b();
+    let demand = Demand::new(&v, &cycle, v.drive.battery.mass_kg());
+    let thermostat = Thermostat {
+        ecms: hevsize::ems::ecms::Ecms::of(&v),
+        soc_on: 0.5,
+    };
+    let options = Options {
+        allow_misses: false,
+        keep_trace: true,
+    };
+    let phases = cycle.phases.len();
+    let (run, _) = simulate(&v, &demand, phases, thermostat, 0.9, options)
+        .expect("the plug-in follows the WLTC on its thermostat");
+    // Above 0.5 the plug-in drives electrically where its EM can: it depletes, burns less fuel
+    // than the engine alone would, and every step of the trace has no s.
+    assert!(run.soc_end < 0.9 && run.soc_end > 0.5, "{}", run.soc_end);
+    assert!(
+        run.records
+            .iter()
+            .any(|r| r.engine_speed_rad_s == 0.0 && r.em_torque_nm > 0.0)
+    );
+    assert!(run.records.iter().all(|r| r.s.is_nan()));
+    let e = run.totals.energy_balance_error();
+    assert!(e.abs() < 1e-9, "energy balance error {e:e}");
+    // Through the charge-sustaining procedure: one run, the same to the bit, nothing tuned.
+    let sustained = hevsize::wltp::sustain::sustain(&thermostat, 0.005, |m| {
+        simulate(&v, &demand, phases, m, 0.9, options).map(|(run, _)| run)
+    })
+    .expect("a manager without a tuning number runs once");
+    assert_eq!(sustained.evaluations, 1);
+    assert_eq!(sustained.tuned, None);
+    // (the trace's s is NaN, which no NaN equals: the totals and the end say the same)
+    assert!(sustained.run.totals == run.totals && sustained.run.phases == run.phases);
+    assert_eq!(sustained.run.soc_end.to_bits(), run.soc_end.to_bits());
+}

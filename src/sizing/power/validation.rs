@@ -12,7 +12,8 @@ use crate::powertrain::RPM_TO_RAD_S;
 use crate::sim::Run;
 use crate::sizing::pack::{PackDesign, design_pack};
 use crate::vehicle::Vehicle;
-use crate::wltp::charge_sustaining::{CsCheck, TuneError, charge_sustaining_run};
+use crate::wltp::charge_sustaining::{CsCheck, TuneError};
+use crate::wltp::sustain::charge_sustaining_run;
 
 /// An EM of `max_power_w` and `base_speed_rad_s` from the vehicle's EM design, the battery
 /// its currents need, and the vehicle that carries both.
