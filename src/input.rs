@@ -140,6 +140,21 @@ pub fn open_for_reading(path: &Path, follow_links: bool) -> std::io::Result<File
     options.open(path)
 }
 
+/// A file's device and inode: the same for one file seen by two paths (a link, a bind mount),
+/// another once a file is put in its place. (0, 0) where the platform does not say.
+pub fn identity(meta: &std::fs::Metadata) -> (u64, u64) {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt as _;
+        (meta.dev(), meta.ino())
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = meta;
+        (0, 0)
+    }
+}
+
 /// The bytes of the input file at `path`, of kind `kind`.
 pub fn read_bytes(path: &Path, kind: Kind) -> Result<Vec<u8>, InputError> {
     let io = |e: std::io::Error| InputError(e.to_string());

@@ -94,12 +94,9 @@ pub(super) fn classify(dir: &Path) -> Result<Existing, String> {
 /// The device and inode of what is at `dir` (`None` if nothing is), which a rename into the
 /// place changes.
 fn identity(dir: &Path) -> Option<(u64, u64)> {
-    let meta = fs::symlink_metadata(dir).ok()?;
-    #[cfg(unix)]
-    let inode = std::os::unix::fs::MetadataExt::ino(&meta);
-    #[cfg(not(unix))]
-    let inode = 0;
-    Some((device(&meta), inode))
+    fs::symlink_metadata(dir)
+        .ok()
+        .map(|meta| crate::input::identity(&meta))
 }
 
 fn classify_once(dir: &Path) -> Result<Existing, String> {
@@ -232,13 +229,14 @@ fn foreign_or_changed(
     let mut changed = Vec::new();
     let mut read_only = Vec::new();
     for name in entries.iter().filter(|e| *e != MARKER) {
-        let shown = shown_entry(dir, name);
-        match marker.files.iter().find(|f| f.path == *name) {
-            None => foreign.push(shown),
-            Some(file) if !unchanged(&dir.join(name), file, dev) => changed.push(shown),
-            Some(_) if made_read_only(&dir.join(name)) => read_only.push(shown),
-            Some(_) => {}
-        }
+        let path = dir.join(name);
+        let kept = match marker.files.iter().find(|f| f.path == *name) {
+            None => &mut foreign,
+            Some(file) if !unchanged(&path, file, dev) => &mut changed,
+            Some(_) if made_read_only(&path) => &mut read_only,
+            Some(_) => continue,
+        };
+        kept.push(shown_entry(dir, name));
     }
     if foreign.is_empty() && changed.is_empty() && read_only.is_empty() {
         return Ok(());

@@ -209,15 +209,7 @@ pub(super) fn open_regular(path: &Path) -> io::Result<File> {
 
 /// The device a file is on (0 where the platform does not say).
 pub(super) fn device(meta: &fs::Metadata) -> u64 {
-    #[cfg(unix)]
-    {
-        std::os::unix::fs::MetadataExt::dev(meta)
-    }
-    #[cfg(not(unix))]
-    {
-        let _ = meta;
-        0
-    }
+    crate::input::identity(meta).0
 }
 
 /// Takes the lock of `dir`'s marker: `None` when another run holds it (that run is alive and
@@ -273,11 +265,5 @@ pub(super) fn wait_for_marker(dir: &Path) -> MarkerLock {
 fn still_the_marker(dir: &Path, file: File) -> Option<File> {
     let now = fs::symlink_metadata(dir.join(MARKER)).ok()?;
     let locked = file.metadata().ok()?;
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::MetadataExt as _;
-        ((now.dev(), now.ino()) == (locked.dev(), locked.ino())).then_some(file)
-    }
-    #[cfg(not(unix))]
-    (now.len() == locked.len()).then_some(file)
+    (crate::input::identity(&now) == crate::input::identity(&locked)).then_some(file)
 }

@@ -28,11 +28,11 @@ pub(super) fn stem(name: &str) -> String {
     format!("{}~{}", &name[..cut], digest_hex(name.as_bytes()))
 }
 
-/// A leftover's kind, if `entry` is named like one beside `NAME`.
-pub(super) fn parse_leftover(name: &str, entry: &str) -> Option<Leftover> {
+/// A leftover's kind, if `entry` is named like one beside the out dir whose [`stem`] is `stem`.
+pub(super) fn parse_leftover(stem: &str, entry: &str) -> Option<Leftover> {
     let rest = entry
         .strip_prefix('.')?
-        .strip_prefix(stem(name).as_str())?
+        .strip_prefix(stem)?
         .strip_prefix('.')?;
     let (kind, rest) = [Leftover::Staging, Leftover::Backup]
         .into_iter()
@@ -89,11 +89,12 @@ pub(super) fn recover(parent: &Path, name: &str, target: &Path, notes: &mut Vec<
         return;
     };
     let mut dead = Vec::new();
+    let stem = stem(name);
     for entry in entries.flatten() {
         let Some(kind) = entry
             .file_name()
             .to_str()
-            .and_then(|s| parse_leftover(name, s))
+            .and_then(|s| parse_leftover(&stem, s))
         else {
             continue;
         };

@@ -164,18 +164,13 @@ type Identity = (u64, u64);
 
 /// The identity of `path`, if it exists, and of each of its existing ancestors.
 fn identities(path: &Path) -> (Option<Identity>, Vec<Identity>) {
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::MetadataExt as _;
-        let id = |p: &Path| std::fs::metadata(p).ok().map(|m| (m.dev(), m.ino()));
-        let full = resolved(path, 0);
-        (id(&full), full.ancestors().filter_map(id).collect())
-    }
-    #[cfg(not(unix))]
-    {
-        let _ = path;
-        (None, Vec::new())
-    }
+    let id = |p: &Path| {
+        std::fs::metadata(p)
+            .ok()
+            .map(|m| crate::input::identity(&m))
+    };
+    let full = resolved(path, 0);
+    (id(&full), full.ancestors().filter_map(id).collect())
 }
 
 /// Refuses an out dir that is, lies inside or holds one of the shards' directories `parts`,

@@ -366,12 +366,12 @@ fn a_name_of_up_to_255_bytes_takes_a_report() {
         let staging_name = staging.file_name().unwrap().to_string_lossy().into_owned();
         assert!(staging_name.len() <= 255, "{len}: {}", staging_name.len());
         assert_eq!(
-            parse_leftover(&name, &staging_name),
+            parse_leftover(&stem(&name), &staging_name),
             Some(Leftover::Staging)
         );
         // another long name of the same start is not taken for this one's
         let other = format!("{}m", &name[..len - 1]);
-        assert_eq!(parse_leftover(&other, &staging_name), None, "{len}");
+        assert_eq!(parse_leftover(&stem(&other), &staging_name), None, "{len}");
         fs::remove_dir_all(&target).unwrap();
     }
 }
