@@ -19,7 +19,15 @@
 //!   policy returned is one the band does not constrain. Two passes: a quarter of the points
 //!   on that band finds the SoC range the trajectory spans; all the points then go on that
 //!   range with a margin (a quarter of the swing and four coarse spacings either side), again
-//!   widened wherever the trajectory reaches an edge.
+//!   widened wherever the trajectory reaches an edge. The second pass covers, at each step,
+//!   only the tube of grid points within four coarse spacings of the coarse trajectory
+//!   ([`tube`]; the fine optimum was measured 2.7 coarse spacings from the coarse one at most
+//!   on the shipped vehicles' WLTC runs), doubled until the fine trajectory stays a quarter
+//!   of the tube's half-width clear of every tube edge that is not the band's: a fifth of the
+//!   band's nodes where one tube suffices. Another target from the same start
+//!   ([`Dp::solve_near`], the ECMS's end SoC) needs no coarse pass: the fine grid goes on the
+//!   first solve's band, in a tube of sixteen fine spacings about its trajectory, both
+//!   widened by the same rules.
 //! - Stage cost: the fuel of the step. The battery current of eq. 7 depends on the SoC through
 //!   the open-circuit voltage of eq. 6: it is computed exactly at every grid point (the fuel
 //!   and terminal power of each candidate are tabled once per step, the square root of eq. 7
@@ -44,24 +52,31 @@
 //!   own estimate, which differs by the interpolation.
 //!
 //! Deterministic: each grid point's cost-to-go is computed on its own (in parallel over the
-//! grid with rayon), so the result is the same whatever the thread count.
+//! grid with rayon), so the result is the same whatever the thread count. The candidate
+//! tables are built once per demand ([`Dp`]) for every solve on it.
 
 pub mod candidates;
 mod engine_states;
 mod grid;
+mod pass;
+mod stage;
+mod tube;
 
-use rayon::prelude::*;
+#[cfg(test)]
+mod tests;
 
 use self::candidates::{
-    Candidate, StepCandidates, held_step_candidates, running_step_candidates, step_candidates,
+    StepCandidates, held_step_candidates, running_step_candidates, step_candidates,
 };
 use self::engine_states::EngineStates;
 use self::grid::Grid;
+use self::pass::solve_on;
+use self::tube::Tube;
 use super::Split;
 use crate::demand::Demand;
-use crate::powertrain::battery::AtOcv;
 use crate::powertrain::step::StepDemand;
 use crate::vehicle::Vehicle;
+use rayon::prelude::*;
 
 /// The efficiency at which the terminal penalty prices a unit of SoC: far below any the
 /// powertrain reaches, so the penalty is exact (see the module docs).
@@ -71,6 +86,16 @@ const PENALTY_EFFICIENCY: f64 = 0.05;
 /// vehicles' optimal WLTC runs (PHEV 440 Wh below its start, MHEV 260 Wh, measured), and doubled
 /// where a run needs more.
 pub const DEFAULT_BAND_WH: f64 = 1000.0;
+
+/// The fine pass's tube half-width, in the coarse pass's spacings.
+const TUBE_COARSE_SPACINGS: f64 = 4.0;
+
+/// The tube half-width of a solve near another solution, in that solution's spacings: the
+/// start is the same, so the optimum moves little with the target.
+const TUBE_NEAR_SPACINGS: f64 = 16.0;
+
+/// How far inside its tube the fine optimum must stay, as a share of the tube's half-width.
+const TUBE_MARGIN: f64 = 0.25;
 
 /// The fewest SoC grid points (the window's ends and one between).
 pub const MIN_SOC_POINTS: usize = 3;
@@ -120,8 +145,14 @@ pub struct Solution {
     pub soc_spacing: f64,
     /// The least and the greatest SoC of the trajectory.
     pub soc_range: (f64, f64),
+    /// The SoC at the beginning of each step, and at the end.
+    pub trajectory: Vec<f64>,
     /// How many times a band was doubled, over both passes.
     pub widenings: usize,
+    /// The half-width of the fine pass's tube about the coarse trajectory, SoC (the band's
+    /// whole width where the tube grew to it), and how many times it was doubled.
+    pub tube_half_width: f64,
+    pub tube_widenings: usize,
 }
 
 /// Why there is no policy.
@@ -143,78 +174,6 @@ pub enum DpError {
     NoCandidate { time_s: f64, soc: f64 },
 }
 
-/// The backward pass's view of one step.
-struct Stage<'a> {
-    candidates: &'a StepCandidates,
-    /// Where starts matter: the candidates of a running engine, and of one held on (where a
-    /// state holds it in this step).
-    running: Option<&'a StepCandidates>,
-    held: Option<&'a StepCandidates>,
-    duration_s: f64,
-    bounds: (f64, f64),
-}
-
-impl Stage<'_> {
-    /// The candidates from engine state `state` at step `k`.
-    fn table(&self, states: &EngineStates, k: usize, state: usize) -> &StepCandidates {
-        match (self.held, self.running) {
-            (Some(held), _) if states.held(k, state) => held,
-            (_, Some(running)) if state != EngineStates::REST => running,
-            _ => self.candidates,
-        }
-    }
-
-    /// The candidate of least fuel (a start's among it) plus cost-to-go from `soc` in engine
-    /// state `state`, with that cost: the primary candidates, or the fallbacks where none of
-    /// those is allowed. `cost_to_go` takes the next engine state and the SoC.
-    #[inline]
-    fn best(
-        &self,
-        table: &StepCandidates,
-        states: &EngineStates,
-        state: usize,
-        (soc, pack): (f64, &AtOcv),
-        cost_to_go: impl Fn(usize, f64) -> f64,
-    ) -> Option<(f64, usize)> {
-        // The engine's state resolved once, not once a candidate: without starts the
-        // candidate's cost is its fuel and the cost-to-go, as if there were no engine state.
-        if states.matter() {
-            self.cheapest(table, soc, pack, |c, next| {
-                c.fuel_g + states.start_fuel_g(state, c) + cost_to_go(states.next(state, c), next)
-            })
-        } else {
-            self.cheapest(table, soc, pack, |c, next| {
-                c.fuel_g + cost_to_go(EngineStates::REST, next)
-            })
-        }
-    }
-
-    /// The candidate of least `cost` (of the candidate and the SoC it leads to), with that
-    /// cost: the primary candidates, or the fallbacks where none of those is allowed.
-    #[inline]
-    fn cheapest(
-        &self,
-        table: &StepCandidates,
-        soc: f64,
-        pack: &AtOcv,
-        cost: impl Fn(&Candidate, f64) -> f64,
-    ) -> Option<(f64, usize)> {
-        let tier = |offset: usize, cands: &[Candidate]| {
-            let mut best: Option<(f64, usize)> = None;
-            for (k, c) in cands.iter().enumerate() {
-                if let Some(next) = c.next_soc(pack, soc, self.duration_s, self.bounds) {
-                    let cost = cost(c, next);
-                    if cost.is_finite() && best.is_none_or(|(b, _)| cost < b) {
-                        best = Some((cost, offset + k));
-                    }
-                }
-            }
-            best
-        };
-        tier(0, table.primary()).or_else(|| tier(table.primary, table.fallbacks()))
-    }
-}
-
 /// The least-fuel policy of `demand` from `start_soc` (see the module docs).
 pub fn solve(
     vehicle: &Vehicle,
@@ -222,67 +181,154 @@ pub fn solve(
     start_soc: f64,
     settings: DpSettings,
 ) -> Result<Solution, DpError> {
-    let battery = &vehicle.drive.battery;
-    if settings.soc_points < MIN_SOC_POINTS {
-        return Err(DpError::Grid(settings.soc_points));
-    }
-    if !(settings.band_wh > 0.0 && settings.band_wh.is_finite()) {
-        return Err(DpError::Band(settings.band_wh));
-    }
-    let target = settings.end_soc_min;
-    if !(battery.soc_min..=battery.soc_max).contains(&target) {
-        return Err(DpError::Target(target));
-    }
-    let begins: Vec<f64> = demand.steps.iter().map(StepDemand::begin_s).collect();
-    let states = EngineStates::of(&vehicle.engine.starts, &begins);
-    let bytes = states.count() as f64 * table_bytes(demand.steps.len(), settings.soc_points);
-    if bytes > MAX_TABLE_BYTES as f64 {
-        return Err(DpError::Table {
-            states: states.count(),
-            bytes,
-        });
-    }
-    let tables: Vec<StepCandidates> = demand
-        .steps
-        .iter()
-        .map(|step| step_candidates(vehicle, step))
-        .collect();
-    // Where starts matter, each step's tables for a held and for a running engine, built on
-    // its free one.
-    let (mut held, mut running) = (Vec::new(), Vec::new());
-    if states.matter() {
-        for (step, free) in demand.steps.iter().zip(&tables) {
-            let kept = held_step_candidates(vehicle, step, free);
-            running.push(running_step_candidates(step, free, &kept));
-            held.push(kept);
+    Dp::new(vehicle, demand).solve(start_soc, settings)
+}
+
+/// The DP of one vehicle on one demand: the candidate tables of every step, built once for
+/// every solve (another start or target SoC, another grid).
+pub struct Dp<'a> {
+    vehicle: &'a Vehicle,
+    demand: &'a Demand,
+    tables: Vec<StepCandidates>,
+    /// The running and the held engine's tables, one per step (none where starts do not
+    /// matter, and none held where nothing holds the engine).
+    running: Vec<StepCandidates>,
+    held: Vec<StepCandidates>,
+    states: EngineStates,
+}
+
+impl<'a> Dp<'a> {
+    /// The tables of `demand`'s steps (in parallel over the steps).
+    pub fn new(vehicle: &'a Vehicle, demand: &'a Demand) -> Self {
+        let begins: Vec<f64> = demand.steps.iter().map(StepDemand::begin_s).collect();
+        let states = EngineStates::of(&vehicle.engine.starts, &begins);
+        let tables: Vec<StepCandidates> = demand
+            .steps
+            .par_iter()
+            .map(|step| step_candidates(vehicle, step))
+            .collect();
+        // Where starts matter, each step's tables for a held and for a running engine, built
+        // on its free one.
+        let (mut held, mut running) = (Vec::new(), Vec::new());
+        if states.matter() {
+            (held, running) = demand
+                .steps
+                .par_iter()
+                .zip(&tables)
+                .map(|(step, free)| {
+                    let kept = held_step_candidates(vehicle, step, free);
+                    let running = running_step_candidates(step, free, &kept);
+                    (kept, running)
+                })
+                .unzip();
+            if !states.holds() {
+                held.clear();
+            }
         }
-        if !states.holds() {
-            held.clear();
+        Dp {
+            vehicle,
+            demand,
+            tables,
+            running,
+            held,
+            states,
         }
     }
-    let problem = Problem {
-        vehicle,
-        demand,
-        tables: &tables,
-        running: &running,
-        held: &held,
-        states: &states,
-        start_soc,
-        target,
-    };
-    // Pass 1: a coarse grid on the band about the start, to find where the trajectory goes.
-    let coarse = problem.widening(
-        (start_soc, start_soc),
-        settings.band_wh / battery.nominal_energy_wh(),
-        (settings.soc_points / 4).max(MIN_SOC_POINTS),
-    )?;
-    // Pass 2: the full grid on the band the trajectory spans, with a quarter of its swing and
-    // four coarse spacings either side.
-    let (least, greatest) = coarse.soc_range;
-    let margin = 0.25 * (greatest - least) + 4.0 * coarse.soc_spacing;
-    let mut fine = problem.widening((least, greatest), margin, settings.soc_points)?;
-    fine.widenings += coarse.widenings;
-    Ok(fine)
+
+    /// The least-fuel policy from `start_soc` (see the module docs).
+    pub fn solve(&self, start_soc: f64, settings: DpSettings) -> Result<Solution, DpError> {
+        self.solve_with(start_soc, settings, true)
+    }
+
+    /// [`Dp::solve`], the fine pass in a tube about the coarse trajectory (`tube`) or on the
+    /// whole band.
+    fn solve_with(
+        &self,
+        start_soc: f64,
+        settings: DpSettings,
+        tube: bool,
+    ) -> Result<Solution, DpError> {
+        let problem = self.problem(start_soc, settings)?;
+        let battery = &self.vehicle.drive.battery;
+        // Pass 1: a coarse grid on the band about the start, to find where the trajectory
+        // goes.
+        let coarse = problem.widening(
+            (start_soc, start_soc),
+            settings.band_wh / battery.nominal_energy_wh(),
+            (settings.soc_points / 4).max(MIN_SOC_POINTS),
+            None,
+        )?;
+        // Pass 2: the full grid on the band the trajectory spans, with a quarter of its swing
+        // and four coarse spacings either side, in a tube about the coarse trajectory.
+        let (least, greatest) = coarse.soc_range;
+        let margin = 0.25 * (greatest - least) + 4.0 * coarse.soc_spacing;
+        let guide = (
+            coarse.trajectory.as_slice(),
+            TUBE_COARSE_SPACINGS * coarse.soc_spacing,
+        );
+        let mut fine = problem.widening(
+            (least, greatest),
+            margin,
+            settings.soc_points,
+            tube.then_some(guide),
+        )?;
+        fine.widenings += coarse.widenings;
+        Ok(fine)
+    }
+
+    /// The least-fuel policy from `start_soc` to another target than `near`'s, found near
+    /// `near` (a solution of the same demand from the same start): the full grid on `near`'s
+    /// band in a tube about `near`'s trajectory, each widened where the new optimum reaches
+    /// its edge, so the policy is the same as [`Dp::solve`]'s wherever neither constrains
+    /// that; no coarse pass.
+    pub fn solve_near(
+        &self,
+        start_soc: f64,
+        settings: DpSettings,
+        near: &Solution,
+    ) -> Result<Solution, DpError> {
+        let problem = self.problem(start_soc, settings)?;
+        let guide = (
+            near.trajectory.as_slice(),
+            TUBE_NEAR_SPACINGS * near.soc_spacing,
+        );
+        problem.widening(
+            near.band,
+            near.soc_spacing,
+            settings.soc_points,
+            Some(guide),
+        )
+    }
+
+    /// The checked problem of a solve.
+    fn problem(&self, start_soc: f64, settings: DpSettings) -> Result<Problem<'_>, DpError> {
+        let battery = &self.vehicle.drive.battery;
+        if settings.soc_points < MIN_SOC_POINTS {
+            return Err(DpError::Grid(settings.soc_points));
+        }
+        if !(settings.band_wh > 0.0 && settings.band_wh.is_finite()) {
+            return Err(DpError::Band(settings.band_wh));
+        }
+        let target = settings.end_soc_min;
+        if !(battery.soc_min..=battery.soc_max).contains(&target) {
+            return Err(DpError::Target(target));
+        }
+        let states = self.states.count();
+        let bytes = states as f64 * table_bytes(self.demand.steps.len(), settings.soc_points);
+        if bytes > MAX_TABLE_BYTES as f64 {
+            return Err(DpError::Table { states, bytes });
+        }
+        Ok(Problem {
+            vehicle: self.vehicle,
+            demand: self.demand,
+            tables: &self.tables,
+            running: &self.running,
+            held: &self.held,
+            states: &self.states,
+            start_soc,
+            target,
+        })
+    }
 }
 
 /// One DP problem, solved on several grids.
@@ -290,8 +336,6 @@ struct Problem<'a> {
     vehicle: &'a Vehicle,
     demand: &'a Demand,
     tables: &'a [StepCandidates],
-    /// The running and the held engine's tables, one per step (none where starts do not
-    /// matter, and none held where nothing holds the engine).
     running: &'a [StepCandidates],
     held: &'a [StepCandidates],
     states: &'a EngineStates,
@@ -303,22 +347,42 @@ impl Problem<'_> {
     /// The DP on `points` over the band `span` widened by `half_width` either side (with the
     /// start and target SoCs, clamped to the window), the widening doubled until the
     /// trajectory stays two grid spacings clear of every band edge that is not the window's
-    /// (a doubling clamps the band to the window at last, so this ends).
+    /// (a doubling clamps the band to the window at last, so this ends). With a `guide`
+    /// (a trajectory and a half-width), each grid is solved in the tube of that half-width
+    /// about it, the half-width doubled until the trajectory stays [`TUBE_MARGIN`] of it clear
+    /// of every tube edge that is not the band's (at last the tube is the band).
     fn widening(
         &self,
         span: (f64, f64),
         mut half_width: f64,
         points: usize,
+        guide: Option<(&[f64], f64)>,
     ) -> Result<Solution, DpError> {
         let battery = &self.vehicle.drive.battery;
+        let steps = self.demand.steps.len();
         let mut widenings = 0;
+        let mut tube_widenings = 0;
+        let mut tube_half = guide.map_or(0.0, |(_, half)| half);
         loop {
             let lo =
                 (span.0.min(self.start_soc).min(self.target) - half_width).max(battery.soc_min);
             let hi =
                 (span.1.max(self.start_soc).max(self.target) + half_width).min(battery.soc_max);
             let grid = Grid::through(lo, hi, self.target, points);
-            let mut solution = solve_on(self, grid)?;
+            let mut solution = loop {
+                let tube = match guide {
+                    Some((trajectory, _)) => Tube::around(&grid, trajectory, tube_half),
+                    None => Tube::whole(&grid, steps),
+                };
+                let solution = solve_on(self, grid, &tube)?;
+                if tube.is_whole(&grid)
+                    || tube.clears(&grid, &solution.trajectory, TUBE_MARGIN * tube_half)
+                {
+                    break solution;
+                }
+                tube_half *= 2.0;
+                tube_widenings += 1;
+            };
             // An edge counts only where the band can still grow: where it is not yet clamped
             // to the window (the grid's own ends, moved in to a node, may stop short of it).
             let (least, greatest) = solution.soc_range;
@@ -327,117 +391,15 @@ impl Problem<'_> {
                 || (hi < battery.soc_max && greatest > grid.soc_max - margin);
             if !at_edge {
                 solution.widenings = widenings;
+                solution.tube_widenings = tube_widenings;
+                solution.tube_half_width = match guide {
+                    Some(_) => tube_half.min(grid.soc_max - grid.soc_min),
+                    None => grid.soc_max - grid.soc_min,
+                };
                 return Ok(solution);
             }
             half_width *= 2.0;
             widenings += 1;
         }
     }
-}
-
-/// One engine state's cost-to-go over the grid's `points` in a step's table.
-#[inline]
-fn layer(j: &[f64], state: usize, points: usize) -> &[f64] {
-    &j[state * points..(state + 1) * points]
-}
-
-/// The DP on one grid.
-fn solve_on(problem: &Problem, grid: Grid) -> Result<Solution, DpError> {
-    let Problem {
-        vehicle,
-        demand,
-        tables,
-        running,
-        held,
-        states,
-        start_soc,
-        target,
-    } = *problem;
-    let battery = &vehicle.drive.battery;
-    let points = grid.points;
-    let packs: Vec<AtOcv> = (0..points)
-        .map(|i| battery.at_ocv(battery.open_circuit_voltage_v(grid.soc(i))))
-        .collect();
-    let stages: Vec<Stage> = demand
-        .steps
-        .iter()
-        .zip(tables)
-        .enumerate()
-        .map(|(k, (step, candidates))| Stage {
-            candidates,
-            running: running.get(k),
-            held: held.get(k),
-            duration_s: step.duration_s,
-            bounds: (battery.soc_min, battery.soc_max),
-        })
-        .collect();
-    let lambda_g = battery.nominal_energy_wh() * 3600.0
-        / (vehicle.engine.fuel.lower_heating_value_j_kg * 1e-3 * PENALTY_EFFICIENCY);
-    let terminal = |_: usize, soc: f64| lambda_g * (target - soc).max(0.0);
-
-    // Backward: cost_to_go[k] over the engine states and the grid for step k onward (one
-    // grid's values per engine state); the last step's successor is the terminal penalty,
-    // evaluated exactly.
-    let n = stages.len();
-    let mut cost_to_go = vec![vec![0.0; states.count() * points]; n];
-    for k in (0..n).rev() {
-        let (now, later) = cost_to_go.split_at_mut(k + 1);
-        let next = later.first();
-        let stage = &stages[k];
-        now[k].par_iter_mut().enumerate().for_each(|(node, j)| {
-            let (state, i) = (node / points, node % points);
-            let table = stage.table(states, k, state);
-            let at = (grid.soc(i), &packs[i]);
-            let found = match next {
-                Some(next) => stage.best(table, states, state, at, |e, s| {
-                    grid.interpolate(layer(next, e, points), s)
-                }),
-                None => stage.best(table, states, state, at, terminal),
-            };
-            *j = found.map_or(f64::INFINITY, |(cost, _)| cost);
-        });
-    }
-
-    // Forward from the start SoC with the engine at rest, at the SoCs the plant meets.
-    let mut soc = start_soc;
-    let mut state = EngineStates::REST;
-    let mut soc_range = (soc, soc);
-    let mut fuel_g = 0.0;
-    let mut splits = Vec::with_capacity(n);
-    for (k, (stage, step)) in stages.iter().zip(&demand.steps).enumerate() {
-        let pack = battery.at_ocv(battery.open_circuit_voltage_v(soc));
-        let table = stage.table(states, k, state);
-        let found = match cost_to_go.get(k + 1) {
-            Some(next) => stage.best(table, states, state, (soc, &pack), |e, s| {
-                grid.interpolate(layer(next, e, points), s)
-            }),
-            None => stage.best(table, states, state, (soc, &pack), terminal),
-        };
-        let (_, pick) = found.ok_or(DpError::NoCandidate {
-            time_s: step.time_s,
-            soc,
-        })?;
-        let c = &table.candidates[pick];
-        soc = c
-            .next_soc(&pack, soc, stage.duration_s, stage.bounds)
-            .expect("the candidate picked is allowed");
-        soc_range = (soc_range.0.min(soc), soc_range.1.max(soc));
-        fuel_g += c.fuel_g + states.start_fuel_g(state, c);
-        state = states.next(state, c);
-        splits.push(c.split);
-    }
-    let predicted_fuel_g = match cost_to_go.first() {
-        Some(first) => grid.interpolate(layer(first, EngineStates::REST, points), start_soc),
-        None => 0.0,
-    };
-    Ok(Solution {
-        splits,
-        fuel_g,
-        end_soc: soc,
-        predicted_fuel_g,
-        band: grid.bounds(),
-        soc_spacing: grid.spacing,
-        soc_range,
-        widenings: 0,
-    })
 }

@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use crate::cycle::Cycle;
 use crate::demand::Demand;
-use crate::ems::dp::{self, DEFAULT_BAND_WH, DpSettings};
+use crate::ems::dp::{DEFAULT_BAND_WH, Dp, DpError, DpSettings};
 use crate::ems::replay::ReplayManager;
 use crate::sim::{Options, Run, TraceMiss, simulate};
 use crate::vehicle::Vehicle;
@@ -39,6 +39,10 @@ pub struct DpReport {
     /// How often the band was doubled because the trajectory reached its edge.
     pub band_widenings: usize,
     pub soc_grid_spacing: f64,
+    /// The half-width of the tube about the coarse trajectory the fine grid covered, SoC, and
+    /// how often it was doubled because the trajectory came near its edge.
+    pub tube_soc_half_width: f64,
+    pub tube_widenings: usize,
     pub trajectory_soc_min: f64,
     pub trajectory_soc_max: f64,
     /// The least end SoC the DP was given: the start SoC.
@@ -94,15 +98,14 @@ pub fn run(
     soc_points: usize,
 ) -> Result<DpRun, DpRunError> {
     let phases = cycle.phases.len();
-    let solve = |end_soc_min: f64| {
-        let settings = DpSettings {
-            soc_points,
-            band_wh: DEFAULT_BAND_WH,
-            end_soc_min,
-        };
-        dp::solve(vehicle, demand, soc, settings).map_err(|e| DpRunError::Infeasible(e.to_string()))
+    let settings = |end_soc_min: f64| DpSettings {
+        soc_points,
+        band_wh: DEFAULT_BAND_WH,
+        end_soc_min,
     };
-    let solution = solve(soc)?;
+    let infeasible = |e: DpError| DpRunError::Infeasible(e.to_string());
+    let dp = Dp::new(vehicle, demand);
+    let solution = dp.solve(soc, settings(soc)).map_err(infeasible)?;
     let replay = ReplayManager {
         splits: &solution.splits,
     };
@@ -143,7 +146,11 @@ pub fn run(
     // The gap at equal footing: where the ECMS ends below the start SoC (within the balance
     // allowance), against the DP allowed to end as low.
     let fuel_at_ecms_end_g = match &ecms {
-        Some(e) if e.soc_final < soc => Some(solve(e.soc_final)?.fuel_g),
+        Some(e) if e.soc_final < soc => Some(
+            dp.solve_near(soc, settings(e.soc_final), &solution)
+                .map_err(infeasible)?
+                .fuel_g,
+        ),
         Some(_) => Some(fuel_g),
         None => None,
     };
@@ -153,6 +160,8 @@ pub fn run(
         band_soc_max: solution.band.1,
         band_widenings: solution.widenings,
         soc_grid_spacing: solution.soc_spacing,
+        tube_soc_half_width: solution.tube_half_width,
+        tube_widenings: solution.tube_widenings,
         trajectory_soc_min: solution.soc_range.0,
         trajectory_soc_max: solution.soc_range.1,
         end_soc_min: soc,

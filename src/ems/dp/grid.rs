@@ -43,20 +43,28 @@ impl Grid {
         }
     }
 
-    /// The cost-to-go `j` (one value per grid point) at a SoC in the window, linearly
-    /// interpolated, and extrapolated from the end cell beyond the band (a band edge is no
-    /// limit of the plant: the trajectory is kept clear of it, see `dp::solve`); infinite next
-    /// to a point from which nothing is allowed.
+    /// Where a SoC sits on the grid, in spacings from its first point.
     #[inline]
-    pub(super) fn interpolate(&self, j: &[f64], soc: f64) -> f64 {
-        let x = (soc - self.soc_min) / self.spacing;
+    pub(super) fn position(&self, soc: f64) -> f64 {
+        (soc - self.soc_min) / self.spacing
+    }
+
+    /// The cost-to-go `j` (one value per grid point from point `first` on: a window of the
+    /// grid, at least two points) at a SoC in the battery's window, linearly interpolated, and
+    /// extrapolated from the end cell beyond the window (a window's edge is no limit of the
+    /// plant: the trajectory is kept clear of it, see `dp::solve`); infinite next to a point
+    /// from which nothing is allowed.
+    #[inline]
+    pub(super) fn interpolate(&self, j: &[f64], first: usize, soc: f64) -> f64 {
+        let x = self.position(soc);
         // The cell: a float-to-integer cast truncates towards zero and saturates at zero (NaN
         // included), which for `x >= 0` is the floor and below it the clamp to the first
         // cell; the same index as `x.floor().max(0.0)`, without the libm call the baseline
         // x86-64 target makes for `floor`.
-        let k = (x as usize).min(self.points - 2);
+        let k = (x as usize).max(first).min(first + j.len() - 2);
         let t = x - k as f64;
-        let (a, b) = (j[k], j[k + 1]);
+        let cell = &j[k - first..k - first + 2];
+        let (a, b) = (cell[0], cell[1]);
         if a.is_finite() && b.is_finite() {
             a + t * (b - a)
         } else if t <= 0.0 {
@@ -79,12 +87,18 @@ mod tests {
         let g = Grid::through(0.25, 0.75, 0.5, 5);
         assert_eq!((g.points, g.node_index), (5, 2));
         let j = [10.0, 8.0, 7.0, 7.5, f64::INFINITY];
-        assert!((g.interpolate(&j, 0.3125) - 9.0).abs() < 1e-12);
-        assert!((g.interpolate(&j, 0.5625) - 7.25).abs() < 1e-12);
+        assert!((g.interpolate(&j, 0, 0.3125) - 9.0).abs() < 1e-12);
+        assert!((g.interpolate(&j, 0, 0.5625) - 7.25).abs() < 1e-12);
         // below the band: extrapolated from the first cell (the cast clamps to it)
-        assert!((g.interpolate(&j, 0.125) - 12.0).abs() < 1e-12);
+        assert!((g.interpolate(&j, 0, 0.125) - 12.0).abs() < 1e-12);
         // next to the point from which nothing is allowed: infinite inside its cell
-        assert_eq!(g.interpolate(&j, 0.6875), f64::INFINITY);
+        assert_eq!(g.interpolate(&j, 0, 0.6875), f64::INFINITY);
+        // a window of points 1 to 3: inside it as the whole grid, beyond it extrapolated
+        // from its end cells (8 - 1 at one spacing below point 1; 7.5 + 0.5 at one above 3)
+        let window = &j[1..4];
+        assert!((g.interpolate(window, 1, 0.5625) - 7.25).abs() < 1e-12);
+        assert!((g.interpolate(window, 1, 0.25) - 9.0).abs() < 1e-12);
+        assert!((g.interpolate(window, 1, 0.75) - 8.0).abs() < 1e-12);
         // the cell index is the floor's, clamped, for every position (NaN among them)
         for x in [
             -3.7,
