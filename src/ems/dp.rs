@@ -19,15 +19,18 @@
 //!   policy returned is one the band does not constrain. Two passes: a quarter of the points
 //!   on that band finds the SoC range the trajectory spans; all the points then go on that
 //!   range with a margin (a quarter of the swing and four coarse spacings either side), again
-//!   widened wherever the trajectory reaches an edge. The second pass covers, at each step,
-//!   only the tube of grid points within four coarse spacings of the coarse trajectory
-//!   ([`tube`]; the fine optimum was measured 2.7 coarse spacings from the coarse one at most
-//!   on the shipped vehicles' WLTC runs), doubled until the fine trajectory stays a quarter
-//!   of the tube's half-width clear of every tube edge that is not the band's: a fifth of the
-//!   band's nodes where one tube suffices. Another target from the same start
-//!   ([`Dp::solve_near`], the ECMS's end SoC) needs no coarse pass: the fine grid goes on the
-//!   first solve's band, in a tube of sixteen fine spacings about its trajectory, both
-//!   widened by the same rules.
+//!   widened wherever the trajectory reaches an edge.
+//! - Tubes: the fine pass covers, at each step, only the grid points within four coarse
+//!   spacings of the coarse trajectory ([`tube`]), and the coarse pass only those within four
+//!   spacings of a rough pass's (a sixteenth of the points on the same band). A tube is no
+//!   assumption either: it is doubled until the trajectory stays a quarter of its half-width
+//!   clear of every tube edge that is not the band's, and the policy is then the band's to the
+//!   bit (a unit test checks it on the shipped vehicles). Measured on the WLTC: the fine
+//!   optimum lies up to 2.7 (MHEV) and 4.3 (PHEV, one doubling) coarse spacings from the
+//!   coarse one, and the tubes hold a fifth to a quarter of the band's nodes. Another target
+//!   from the same start ([`Dp::solve_near`], the ECMS's end SoC) needs no coarse pass: the
+//!   fine grid goes on the first solve's band, in a tube of sixteen fine spacings about its
+//!   trajectory, both widened by the same rules.
 //! - Stage cost: the fuel of the step. The battery current of eq. 7 depends on the SoC through
 //!   the open-circuit voltage of eq. 6: it is computed exactly at every grid point (the fuel
 //!   and terminal power of each candidate are tabled once per step, the square root of eq. 7
@@ -240,8 +243,8 @@ impl<'a> Dp<'a> {
         self.solve_with(start_soc, settings, true)
     }
 
-    /// [`Dp::solve`], the fine pass in a tube about the coarse trajectory (`tube`) or on the
-    /// whole band.
+    /// [`Dp::solve`], each pass in a tube about the trajectory of the pass before (`tube`) or
+    /// on its whole band.
     fn solve_with(
         &self,
         start_soc: f64,
@@ -251,12 +254,30 @@ impl<'a> Dp<'a> {
         let problem = self.problem(start_soc, settings)?;
         let battery = &self.vehicle.drive.battery;
         // Pass 1: a coarse grid on the band about the start, to find where the trajectory
-        // goes.
-        let coarse = problem.widening(
-            (start_soc, start_soc),
-            settings.band_wh / battery.nominal_energy_wh(),
-            (settings.soc_points / 4).max(MIN_SOC_POINTS),
-            None,
+        // goes; in a tube about a rough pass's trajectory (a sixteenth of the points on the
+        // same band).
+        let band = settings.band_wh / battery.nominal_energy_wh();
+        let coarse_on = |points: usize, guide| {
+            problem.widening(
+                (start_soc, start_soc),
+                band,
+                points.max(MIN_SOC_POINTS),
+                guide,
+            )
+        };
+        let rough = if tube {
+            Some(coarse_on(settings.soc_points / 16, None)?)
+        } else {
+            None
+        };
+        let coarse = coarse_on(
+            settings.soc_points / 4,
+            rough.as_ref().map(|r| {
+                (
+                    r.trajectory.as_slice(),
+                    TUBE_COARSE_SPACINGS * r.soc_spacing,
+                )
+            }),
         )?;
         // Pass 2: the full grid on the band the trajectory spans, with a quarter of its swing
         // and four coarse spacings either side, in a tube about the coarse trajectory.

@@ -57,11 +57,7 @@ impl Grid {
     #[inline]
     pub(super) fn interpolate(&self, j: &[f64], first: usize, soc: f64) -> f64 {
         let x = self.position(soc);
-        // The cell: a float-to-integer cast truncates towards zero and saturates at zero (NaN
-        // included), which for `x >= 0` is the floor and below it the clamp to the first
-        // cell; the same index as `x.floor().max(0.0)`, without the libm call the baseline
-        // x86-64 target makes for `floor`.
-        let k = (x as usize).max(first).min(first + j.len() - 2);
+        let k = cell(x, first, first + j.len() - 2);
         let t = x - k as f64;
         let cell = &j[k - first..k - first + 2];
         let (a, b) = (cell[0], cell[1]);
@@ -75,6 +71,16 @@ impl Grid {
             f64::INFINITY
         }
     }
+}
+
+/// The cell of position `x` among cells `first..=last`: `x.floor()` clamped to them, without
+/// the libm call the baseline x86-64 target makes for `floor`. A float-to-integer cast
+/// truncates towards zero and saturates (NaN to zero), which for `x >= 0` is the floor and
+/// below it never above the floor, so the clamp gives the same index. To `i32`, not `usize`:
+/// one instruction and a check, where the unsigned cast takes a dozen.
+#[inline(always)]
+fn cell(x: f64, first: usize, last: usize) -> usize {
+    (x as i32).max(first as i32).min(last as i32) as usize
 }
 
 #[cfg(test)]
@@ -101,6 +107,7 @@ mod tests {
         assert!((g.interpolate(window, 1, 0.75) - 8.0).abs() < 1e-12);
         // the cell index is the floor's, clamped, for every position (NaN among them)
         for x in [
+            -1e300,
             -3.7,
             -0.0,
             0.0,
@@ -113,8 +120,10 @@ mod tests {
             1e300,
             f64::NAN,
         ] {
-            let by_floor = (x.floor().max(0.0) as usize).min(g.points - 2);
-            assert_eq!((x as usize).min(g.points - 2), by_floor, "{x}");
+            for (first, last) in [(0, g.points - 2), (1, 2)] {
+                let by_floor = x.floor().max(first as f64).min(last as f64) as usize;
+                assert_eq!(cell(x, first, last), by_floor, "{x} in {first}..={last}");
+            }
         }
     }
 }
