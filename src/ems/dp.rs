@@ -59,6 +59,8 @@
 //! tables are built once per demand ([`Dp`]) for every solve on it.
 
 pub mod candidates;
+mod columns;
+mod cost_to_go;
 mod engine_states;
 mod grid;
 mod pass;
@@ -71,6 +73,7 @@ mod tests;
 use self::candidates::{
     StepCandidates, held_step_candidates, running_step_candidates, step_candidates,
 };
+use self::columns::Columns;
 use self::engine_states::EngineStates;
 use self::grid::Grid;
 use self::pass::solve_on;
@@ -197,6 +200,8 @@ pub struct Dp<'a> {
     /// matter, and none held where nothing holds the engine).
     running: Vec<StepCandidates>,
     held: Vec<StepCandidates>,
+    /// Where starts do not matter, each step's candidates as columns (none where they do).
+    columns: Vec<Columns>,
     states: EngineStates,
 }
 
@@ -228,12 +233,18 @@ impl<'a> Dp<'a> {
                 held.clear();
             }
         }
+        let columns = if states.matter() {
+            Vec::new()
+        } else {
+            tables.iter().map(Columns::of).collect()
+        };
         Dp {
             vehicle,
             demand,
             tables,
             running,
             held,
+            columns,
             states,
         }
     }
@@ -265,11 +276,11 @@ impl<'a> Dp<'a> {
                 guide,
             )
         };
-        let rough = if tube {
-            Some(coarse_on(settings.soc_points / 16, None)?)
-        } else {
-            None
-        };
+        // The rough pass only guides: where it finds no policy (its cells too wide next to a
+        // SoC from which nothing is allowed), the coarse pass covers its whole band.
+        let rough = tube
+            .then(|| coarse_on(settings.soc_points / 16, None).ok())
+            .flatten();
         let coarse = coarse_on(
             settings.soc_points / 4,
             rough.as_ref().map(|r| {
@@ -345,6 +356,7 @@ impl<'a> Dp<'a> {
             tables: &self.tables,
             running: &self.running,
             held: &self.held,
+            columns: &self.columns,
             states: &self.states,
             start_soc,
             target,
@@ -359,6 +371,7 @@ struct Problem<'a> {
     tables: &'a [StepCandidates],
     running: &'a [StepCandidates],
     held: &'a [StepCandidates],
+    columns: &'a [Columns],
     states: &'a EngineStates,
     start_soc: f64,
     target: f64,
@@ -395,11 +408,21 @@ impl Problem<'_> {
                     Some((trajectory, _)) => Tube::around(&grid, trajectory, tube_half),
                     None => Tube::whole(&grid, steps),
                 };
-                let solution = solve_on(self, grid, &tube)?;
-                if tube.is_whole(&grid)
-                    || tube.clears(&grid, &solution.trajectory, TUBE_MARGIN * tube_half)
-                {
-                    break solution;
+                // A tube binds where the trajectory comes near its edge, or where no policy is
+                // found in it (its edge cells next to a SoC from which nothing is allowed).
+                match solve_on(self, grid, &tube) {
+                    Err(e) if tube.is_whole(&grid) => return Err(e),
+                    Ok(solution)
+                        if tube.is_whole(&grid)
+                            || tube.clears(
+                                &grid,
+                                &solution.trajectory,
+                                TUBE_MARGIN * tube_half,
+                            ) =>
+                    {
+                        break solution;
+                    }
+                    _ => {}
                 }
                 tube_half *= 2.0;
                 tube_widenings += 1;

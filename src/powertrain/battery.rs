@@ -246,6 +246,24 @@ impl AtOcv {
     pub fn soc_after(&self, soc: f64, current_a: f64, duration_s: f64) -> f64 {
         soc - current_a * duration_s / self.capacity_c
     }
+
+    /// The SoC after a terminal power for a time from `soc`, and whether the battery allows
+    /// it (eq. 7 has a root and the current is inside the C-rate limits): [`AtOcv::current_a`],
+    /// [`AtOcv::current_allowed`] and [`AtOcv::soc_after`] operation for operation, so the
+    /// same bits where allowed, but without a branch, for loops the compiler runs several
+    /// powers at a time (the SoC is NaN beyond the V^2 / 4R limit).
+    #[inline(always)]
+    pub fn soc_after_power(&self, soc: f64, power_w: f64, duration_s: f64) -> (f64, bool) {
+        let four_r_ohm = if power_w > 0.0 {
+            self.four_r_discharge_ohm
+        } else {
+            self.four_r_charge_ohm
+        };
+        let disc = self.ocv_squared - four_r_ohm * power_w;
+        let current_a = 2.0 * power_w / (self.ocv_v + disc.sqrt());
+        let allowed = disc >= 0.0 && self.current_allowed(current_a);
+        (self.soc_after(soc, current_a, duration_s), allowed)
+    }
 }
 
 #[cfg(test)]

@@ -56,7 +56,12 @@ impl Grid {
     /// from which nothing is allowed.
     #[inline]
     pub(super) fn interpolate(&self, j: &[f64], first: usize, soc: f64) -> f64 {
-        let x = self.position(soc);
+        self.interpolate_at(j, first, self.position(soc))
+    }
+
+    /// [`Grid::interpolate`] at a grid position `x` (`position(soc)`).
+    #[inline(always)]
+    pub(super) fn interpolate_at(&self, j: &[f64], first: usize, x: f64) -> f64 {
         let k = cell(x, first, first + j.len() - 2);
         let t = x - k as f64;
         let cell = &j[k - first..k - first + 2];

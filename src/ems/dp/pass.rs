@@ -3,9 +3,11 @@
 
 use rayon::prelude::*;
 
+use super::columns::Node;
+use super::cost_to_go::{CostToGo, Terminal, Window};
 use super::engine_states::EngineStates;
 use super::grid::Grid;
-use super::stage::{CostToGo, Stage, Terminal, Window};
+use super::stage::Stage;
 use super::tube::Tube;
 use super::{DpError, PENALTY_EFFICIENCY, Problem, Solution};
 use crate::powertrain::battery::AtOcv;
@@ -28,6 +30,7 @@ pub(super) fn solve_on(problem: &Problem, grid: Grid, tube: &Tube) -> Result<Sol
         tables,
         running,
         held,
+        columns,
         states,
         start_soc,
         target,
@@ -45,6 +48,7 @@ pub(super) fn solve_on(problem: &Problem, grid: Grid, tube: &Tube) -> Result<Sol
             candidates,
             running: running.get(k),
             held: held.get(k),
+            columns: columns.get(k),
             duration_s: step.duration_s,
             bounds: (battery.soc_min, battery.soc_max),
         })
@@ -73,9 +77,18 @@ pub(super) fn solve_on(problem: &Problem, grid: Grid, tube: &Tube) -> Result<Sol
                 let (state, i) = (node / width, first + node % width);
                 let table = stage.table(states, k, state);
                 let at = (grid.soc(i), &packs[i]);
-                let found = match &next {
-                    Some(next) => stage.best(table, states, state, at, next),
-                    None => stage.best(table, states, state, at, &terminal),
+                let found = match (&next, stage.columns) {
+                    (Some(next), Some(columns)) => {
+                        let node = Node {
+                            soc: at.0,
+                            pack: at.1,
+                            duration_s: stage.duration_s,
+                            bounds: stage.bounds,
+                        };
+                        columns.cheapest(node, next)
+                    }
+                    (Some(next), None) => stage.best(table, states, state, at, next),
+                    (None, _) => stage.best(table, states, state, at, &terminal),
                 };
                 *j = found.map_or(f64::INFINITY, |(cost, _)| cost);
             });

@@ -2,8 +2,9 @@
 //! choice of the candidate of least fuel plus cost-to-go from one node.
 
 use super::candidates::{Candidate, StepCandidates};
+use super::columns::Columns;
+use super::cost_to_go::CostToGo;
 use super::engine_states::EngineStates;
-use super::grid::Grid;
 use crate::powertrain::battery::AtOcv;
 
 /// The backward pass's view of one step.
@@ -13,6 +14,8 @@ pub(super) struct Stage<'a> {
     /// state holds it in this step).
     pub(super) running: Option<&'a StepCandidates>,
     pub(super) held: Option<&'a StepCandidates>,
+    /// Where starts do not matter, the candidates as columns.
+    pub(super) columns: Option<&'a Columns>,
     pub(super) duration_s: f64,
     pub(super) bounds: (f64, f64),
 }
@@ -99,39 +102,4 @@ struct At<'a> {
     pack: &'a AtOcv,
     states: &'a EngineStates,
     state: usize,
-}
-
-/// What a step's successor costs from an engine state and a SoC, g.
-pub(super) trait CostToGo {
-    fn cost_g(&self, state: usize, soc: f64) -> f64;
-}
-
-/// The next step's cost-to-go on its window of the grid: `width` points from point `first`
-/// per engine state.
-pub(super) struct Window<'a> {
-    pub(super) grid: &'a Grid,
-    pub(super) j: &'a [f64],
-    pub(super) first: usize,
-    pub(super) width: usize,
-}
-
-impl CostToGo for Window<'_> {
-    #[inline(always)]
-    fn cost_g(&self, state: usize, soc: f64) -> f64 {
-        let layer = &self.j[state * self.width..(state + 1) * self.width];
-        self.grid.interpolate(layer, self.first, soc)
-    }
-}
-
-/// The last step's successor: the terminal penalty, `lambda max(0, target - SoC)`, exact.
-pub(super) struct Terminal {
-    pub(super) lambda_g: f64,
-    pub(super) target: f64,
-}
-
-impl CostToGo for Terminal {
-    #[inline(always)]
-    fn cost_g(&self, _: usize, soc: f64) -> f64 {
-        self.lambda_g * (self.target - soc).max(0.0)
-    }
 }

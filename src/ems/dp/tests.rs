@@ -3,6 +3,7 @@
 
 use super::*;
 use crate::cycle::Cycle;
+use crate::powertrain::layout::LayoutKind;
 
 fn vehicle(stem: &str) -> Vehicle {
     let path =
@@ -20,9 +21,15 @@ fn settings(end_soc_min: f64) -> DpSettings {
 
 #[test]
 fn the_tube_changes_no_decision_of_the_whole_band() {
-    // the mild hybrid from its spec SoC, the plug-in from its sustaining level
-    for (stem, soc) in [("p2_mhev", 0.55), ("p2_phev", 0.25)] {
-        let v = vehicle(stem);
+    // the mild hybrid from its spec SoC, the plug-in from its sustaining level; the mild
+    // hybrid's EM in P3 too, where the rough pass finds no policy (its cells are too wide)
+    let p3 = vehicle("p2_mhev").with_layout(LayoutKind::P3).unwrap();
+    let runs = [
+        ("p2_mhev", vehicle("p2_mhev"), 0.55),
+        ("p2_phev", vehicle("p2_phev"), 0.25),
+        ("p2_mhev in P3", p3, 0.55),
+    ];
+    for (stem, v, soc) in runs {
         let demand = Demand::new(&v, &Cycle::wltc_class3b(), v.drive.battery.mass_kg());
         let dp = Dp::new(&v, &demand);
         let tubed = dp.solve_with(soc, settings(soc), true).unwrap();
