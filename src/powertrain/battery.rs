@@ -261,7 +261,10 @@ impl AtOcv {
         };
         let disc = self.ocv_squared - four_r_ohm * power_w;
         let current_a = 2.0 * power_w / (self.ocv_v + disc.sqrt());
-        let allowed = disc >= 0.0 && self.current_allowed(current_a);
+        // `&`, not `&&`: no branch (the same truth as `current_allowed`).
+        let allowed = (disc >= 0.0)
+            & (current_a <= self.max_discharge_a)
+            & (-current_a <= self.max_charge_a);
         (self.soc_after(soc, current_a, duration_s), allowed)
     }
 }

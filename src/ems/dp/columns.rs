@@ -92,7 +92,7 @@ fn positions(power_w: &[f64], node: Node, grid: &Grid, x: &mut [f64]) {
     } = node;
     for (x, &p) in x.iter_mut().zip(power_w) {
         let (next, allowed) = pack.soc_after_power(soc, p, duration_s);
-        let inside = allowed && next >= lo && next <= hi;
+        let inside = allowed & (next >= lo) & (next <= hi);
         let position = grid.position(next);
         *x = if inside { position } else { f64::NAN };
     }
