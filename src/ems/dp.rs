@@ -20,17 +20,18 @@
 //!   on that band finds the SoC range the trajectory spans; all the points then go on that
 //!   range with a margin (a quarter of the swing and four coarse spacings either side), again
 //!   widened wherever the trajectory reaches an edge.
-//! - Tubes: the fine pass covers, at each step, only the grid points within four coarse
-//!   spacings of the coarse trajectory ([`tube`]), and the coarse pass only those within four
-//!   spacings of a rough pass's (a sixteenth of the points on the same band). A tube is no
-//!   assumption either: it is doubled until the trajectory stays a quarter of its half-width
-//!   clear of every tube edge that is not the band's, and the policy is then the band's to the
-//!   bit (a unit test checks it on the shipped vehicles). Measured on the WLTC: the fine
-//!   optimum lies up to 2.7 (MHEV) and 4.3 (PHEV, one doubling) coarse spacings from the
-//!   coarse one, and the tubes hold a fifth to a quarter of the band's nodes. Another target
-//!   from the same start ([`Dp::solve_near`], the ECMS's end SoC) needs no coarse pass: the
-//!   fine grid goes on the first solve's band, in a tube of sixteen fine spacings about its
-//!   trajectory, both widened by the same rules.
+//! - Tubes: each pass but the first covers, at each step, only the grid points within four
+//!   spacings of the trajectory of a pass on a quarter of its points ([`tube`]): a rough pass
+//!   (a sixteenth of the points) guides the coarse one on the same band, and on the fine band
+//!   the coarse trajectory guides a medium pass (a quarter of the points), which guides the
+//!   fine one. A tube is no assumption either: it is doubled until the trajectory stays a
+//!   quarter of its half-width clear of every tube edge that is not the band's (or where it
+//!   finds no policy), and the policy is then the band's to the bit (a unit test checks it on
+//!   the shipped vehicles and a P3 layout). Measured on the MHEV's WLTC: 8.7 million
+//!   candidate evaluations for both solves of `simulate --ems dp`, against 61 million on the
+//!   whole bands. Another target from the same start ([`Dp::solve_near`], the ECMS's end SoC)
+//!   needs no coarse pass: the fine grid goes on the first solve's band, in a tube of sixteen
+//!   fine spacings about its trajectory, both widened by the same rules.
 //! - Stage cost: the fuel of the step. The battery current of eq. 7 depends on the SoC through
 //!   the open-circuit voltage of eq. 6: it is computed exactly at every grid point (the fuel
 //!   and terminal power of each candidate are tabled once per step, the square root of eq. 7
@@ -155,8 +156,8 @@ pub struct Solution {
     pub trajectory: Vec<f64>,
     /// How many times a band was doubled, over both passes.
     pub widenings: usize,
-    /// The half-width of the fine pass's tube about the coarse trajectory, SoC (the band's
-    /// whole width where the tube grew to it), and how many times it was doubled.
+    /// The half-width of the fine pass's tube about the medium pass's trajectory, SoC (the
+    /// band's whole width where the tube grew to it), and how many times it was doubled.
     pub tube_half_width: f64,
     pub tube_widenings: usize,
 }
@@ -291,19 +292,20 @@ impl<'a> Dp<'a> {
             }),
         )?;
         // Pass 2: the full grid on the band the trajectory spans, with a quarter of its swing
-        // and four coarse spacings either side, in a tube about the coarse trajectory.
+        // and four coarse spacings either side, in a tube about the trajectory of a medium
+        // pass (a quarter of the points on the same band, in a tube about the coarse
+        // trajectory).
         let (least, greatest) = coarse.soc_range;
         let margin = 0.25 * (greatest - least) + 4.0 * coarse.soc_spacing;
-        let guide = (
-            coarse.trajectory.as_slice(),
-            TUBE_COARSE_SPACINGS * coarse.soc_spacing,
-        );
-        let mut fine = problem.widening(
-            (least, greatest),
-            margin,
-            settings.soc_points,
-            tube.then_some(guide),
-        )?;
+        let fine_on = |points: usize, guide: &Solution| {
+            let guide = (
+                guide.trajectory.as_slice(),
+                TUBE_COARSE_SPACINGS * guide.soc_spacing,
+            );
+            problem.widening((least, greatest), margin, points, tube.then_some(guide))
+        };
+        let medium = fine_on((settings.soc_points / 4).max(MIN_SOC_POINTS), &coarse)?;
+        let mut fine = fine_on(settings.soc_points, if tube { &medium } else { &coarse })?;
         fine.widenings += coarse.widenings;
         Ok(fine)
     }

@@ -262,9 +262,8 @@ impl AtOcv {
         let disc = self.ocv_squared - four_r_ohm * power_w;
         let current_a = 2.0 * power_w / (self.ocv_v + disc.sqrt());
         // `&`, not `&&`: no branch (the same truth as `current_allowed`).
-        let allowed = (disc >= 0.0)
-            & (current_a <= self.max_discharge_a)
-            & (-current_a <= self.max_charge_a);
+        let allowed =
+            (disc >= 0.0) & (current_a <= self.max_discharge_a) & (-current_a <= self.max_charge_a);
         (self.soc_after(soc, current_a, duration_s), allowed)
     }
 }

@@ -39,8 +39,8 @@ pub struct DpReport {
     /// How often the band was doubled because the trajectory reached its edge.
     pub band_widenings: usize,
     pub soc_grid_spacing: f64,
-    /// The half-width of the tube about the coarse trajectory the fine grid covered, SoC, and
-    /// how often it was doubled because the trajectory came near its edge.
+    /// The half-width of the tube about the medium pass's trajectory that the fine grid
+    /// covered, SoC, and how often it was doubled because the trajectory came near its edge.
     pub tube_soc_half_width: f64,
     pub tube_widenings: usize,
     pub trajectory_soc_min: f64,
