@@ -58,25 +58,38 @@ impl Columns {
         node: Node,
         next: &Window,
     ) -> Option<(f64, usize)> {
-        let mut best: Option<(f64, usize)> = None;
+        // The least cost so far and its candidate: a cost is taken only below it, so an
+        // infinite or NaN cost never is, and of equal costs the first stays.
+        let (mut best_cost, mut best) = (f64::INFINITY, None);
         let mut x = [0.0; CHUNK];
         let mut start = range.start;
         while start < range.end {
             let end = (start + CHUNK).min(range.end);
             let x = &mut x[..end - start];
-            positions(&self.power_w[start..end], node, next.grid, x);
-            for (k, (&x, &fuel_g)) in x.iter().zip(&self.fuel_g[start..end]).enumerate() {
-                if x.is_nan() {
-                    continue;
+            positions(&self.power_w[start..end], node, next.grid(), x);
+            let fuel_g = &self.fuel_g[start..end];
+            if next.all_finite {
+                // A position not allowed is NaN, and so is its cost.
+                for (k, (&x, &fuel_g)) in x.iter().zip(fuel_g).enumerate() {
+                    let cost = fuel_g + next.at_position_finite(x);
+                    if cost < best_cost {
+                        (best_cost, best) = (cost, Some(start + k));
+                    }
                 }
-                let cost = fuel_g + next.at_position(x);
-                if cost.is_finite() && best.is_none_or(|(b, _)| cost < b) {
-                    best = Some((cost, start + k));
+            } else {
+                for (k, (&x, &fuel_g)) in x.iter().zip(fuel_g).enumerate() {
+                    if x.is_nan() {
+                        continue;
+                    }
+                    let cost = fuel_g + next.at_position(x);
+                    if cost < best_cost {
+                        (best_cost, best) = (cost, Some(start + k));
+                    }
                 }
             }
             start = end;
         }
-        best
+        best.map(|k| (best_cost, k))
     }
 }
 

@@ -11,18 +11,41 @@ pub(super) trait CostToGo {
 /// The next step's cost-to-go on its window of the grid: `width` points from point `first`
 /// per engine state.
 pub(super) struct Window<'a> {
-    pub(super) grid: &'a Grid,
-    pub(super) j: &'a [f64],
-    pub(super) first: usize,
-    pub(super) width: usize,
+    grid: &'a Grid,
+    j: &'a [f64],
+    first: usize,
+    width: usize,
+    /// Whether every value is finite (no SoC of the window from which nothing is allowed).
+    pub(super) all_finite: bool,
 }
 
-impl Window<'_> {
+impl<'a> Window<'a> {
+    pub(super) fn new(grid: &'a Grid, j: &'a [f64], first: usize, width: usize) -> Self {
+        Window {
+            grid,
+            j,
+            first,
+            width,
+            all_finite: j.iter().all(|v| v.is_finite()),
+        }
+    }
+
+    pub(super) fn grid(&self) -> &Grid {
+        self.grid
+    }
+
     /// The cost-to-go of the single engine state (where starts do not matter) at a grid
     /// position.
     #[inline(always)]
     pub(super) fn at_position(&self, x: f64) -> f64 {
         self.grid.interpolate_at(self.j, self.first, x)
+    }
+
+    /// [`Window::at_position`] where every value is finite (`all_finite`): the same value,
+    /// without the checks for infinite neighbours; NaN at a NaN position.
+    #[inline(always)]
+    pub(super) fn at_position_finite(&self, x: f64) -> f64 {
+        self.grid.interpolate_finite_at(self.j, self.first, x)
     }
 }
 

@@ -78,6 +78,20 @@ impl Grid {
     }
 }
 
+impl Grid {
+    /// [`Grid::interpolate_at`] where every value of `j` is finite: the same value, without
+    /// the checks for infinite neighbours; NaN at a NaN position (its cell the first, its
+    /// weight NaN).
+    #[inline(always)]
+    pub(super) fn interpolate_finite_at(&self, j: &[f64], first: usize, x: f64) -> f64 {
+        let k = cell(x, first, first + j.len() - 2);
+        let t = x - k as f64;
+        let cell = &j[k - first..k - first + 2];
+        let (a, b) = (cell[0], cell[1]);
+        a + t * (b - a)
+    }
+}
+
 /// The cell of position `x` among cells `first..=last`: `x.floor()` clamped to them, without
 /// the libm call the baseline x86-64 target makes for `floor`. A float-to-integer cast
 /// truncates towards zero and saturates (NaN to zero), which for `x >= 0` is the floor and

@@ -14,12 +14,7 @@ use crate::powertrain::battery::AtOcv;
 
 /// Step `k`'s cost-to-go `j` on its window of the grid.
 fn window<'a>(grid: &'a Grid, tube: &Tube, k: usize, j: &'a [f64]) -> Window<'a> {
-    Window {
-        grid,
-        j,
-        first: tube.window(k).0,
-        width: tube.width(k),
-    }
+    Window::new(grid, j, tube.window(k).0, tube.width(k))
 }
 
 /// The DP on one grid, each step's nodes those of `tube`.
