@@ -8,6 +8,8 @@
 //! electrical power plus the auxiliaries within its current limits and its SoC window, computed
 //! with the plant's eq. 7 so the plant never meets a current a manager did not allow.
 
+use std::ops::Range;
+
 use super::Split;
 use super::engine_state::turns;
 use crate::powertrain::layout::{EmDemand, EngineWhileRecovering, Layout};
@@ -165,53 +167,157 @@ impl Candidates<'_> {
     /// across its envelope and the EM giving what the engine's full load leaves. None where the
     /// engine cannot run at this speed.
     pub fn engine_on(&self, step: &StepDemand, grid: bool) -> impl Iterator<Item = Split> + use<> {
-        let layout = self.layout;
-        let step = *step;
-        let em_max = self.motor.max_torque_nm(self.em_speed_rad_s(&step));
-        let ice_max = self.engine_full_load_nm(step.shaft_speed_rad_s);
-        let n = if ice_max > 0.0 && grid {
-            self.torque_grid_points
-        } else {
-            0
-        };
-        let grid_torques = (0..n).map(move |k| -em_max + 2.0 * em_max * k as f64 / (n - 1) as f64);
-        let rest = (n > 0).then(|| layout.em_torque_nm(&step, ice_max));
-        let alone = (ice_max > 0.0).then_some(0.0);
-        // The layout's relation resolved once a step, not once a candidate: in P1 and P2 the
-        // engine gives `T_req - T_EM` (eq. 10) and nothing else bounds the EM.
-        let direct = layout.shares_the_shaft();
+        let on = self.engine_on_grid(step, grid);
+        let grid_torques = (0..on.grid_points).map(move |k| on.grid_torque_nm(k));
+        let rest = (on.grid_points > 0).then_some(on.rest_nm);
+        let alone = (on.ice_max_nm > 0.0).then_some(0.0);
         alone
             .into_iter()
             .chain(grid_torques)
             .chain(rest)
-            .filter_map(move |t_em: f64| {
-                let t_ice = if direct {
-                    step.shaft_torque_nm - t_em
-                } else {
-                    staged_engine_torque_nm(layout, &step, t_em)
-                };
-                ((0.0..=ice_max).contains(&t_ice)
-                    && t_em.abs() <= em_max
-                    && (direct || staged_em_torque_allowed(layout, &step, t_em)))
-                .then_some(Split {
-                    engine_on: true,
-                    engine_torque_nm: t_ice,
-                    em_torque_nm: t_em,
-                })
-            })
+            .filter_map(move |t_em: f64| on.split(t_em))
     }
+
+    /// The bounds of [`Candidates::engine_on`] resolved once a step, for a manager that walks
+    /// the candidates in a plain loop ([`EngineOnGrid::for_each_em_torque`]).
+    #[inline]
+    pub fn engine_on_grid(&self, step: &StepDemand, grid: bool) -> EngineOnGrid {
+        let layout = self.layout;
+        let em_max_nm = self.motor.max_torque_nm(self.em_speed_rad_s(step));
+        let ice_max_nm = self.engine_full_load_nm(step.shaft_speed_rad_s);
+        let grid_points = if ice_max_nm > 0.0 && grid {
+            self.torque_grid_points
+        } else {
+            0
+        };
+        EngineOnGrid {
+            layout,
+            step: *step,
+            em_max_nm,
+            ice_max_nm,
+            grid_points,
+            rest_nm: if grid_points > 0 {
+                layout.em_torque_nm(step, ice_max_nm)
+            } else {
+                0.0
+            },
+            // The layout's relation resolved once a step, not once a candidate: in P1 and P2
+            // the engine gives `T_req - T_EM` (eq. 10) and nothing else bounds the EM.
+            direct: layout.shares_the_shaft(),
+        }
+    }
+}
+
+/// The engine-on candidates of one step (see [`Candidates::engine_on`]).
+#[derive(Debug, Clone, Copy)]
+pub struct EngineOnGrid {
+    layout: Layout,
+    step: StepDemand,
+    em_max_nm: f64,
+    /// The engine's full load at the step's shaft speed (zero where it cannot run).
+    pub ice_max_nm: f64,
+    /// EM torques on the grid (none without the grid or where the engine cannot run).
+    pub grid_points: usize,
+    /// The EM torque that leaves the engine its full load (with the grid; else zero, unused).
+    pub rest_nm: f64,
+    direct: bool,
+}
+
+impl EngineOnGrid {
+    /// The `k`-th EM torque of the grid, from the envelope's generating end to its motoring end.
+    #[inline]
+    pub fn grid_torque_nm(&self, k: usize) -> f64 {
+        let em_max = self.em_max_nm;
+        -em_max + 2.0 * em_max * k as f64 / (self.grid_points - 1) as f64
+    }
+
+    /// The grid's indices outside of which no EM torque is feasible: in P1 and P2 exactly the
+    /// feasible ones, found by bisection, since along the grid the EM's torque never falls and
+    /// the engine's (`T_req - T_EM`) never rises, so each bound of eq. 10 holds on a prefix or
+    /// a suffix of it; in the other layouts the whole grid.
+    pub fn grid_indices(&self) -> Range<usize> {
+        let n = self.grid_points;
+        if !self.direct || n < 2 {
+            return 0..n;
+        }
+        let t_req = self.step.shaft_torque_nm;
+        // The grid's first torque is exactly -em_max, so `|T_EM| <= em_max` is `T_EM <= em_max`.
+        let within = |k: usize, above_full_load: bool| {
+            let t_em = self.grid_torque_nm(k);
+            let t_ice = t_req - t_em;
+            if above_full_load {
+                t_ice > self.ice_max_nm
+            } else {
+                t_ice >= 0.0 && t_em <= self.em_max_nm
+            }
+        };
+        let lo = first_false(n, |k| within(k, true));
+        let hi = first_false(n, |k| within(k, false));
+        lo..hi.max(lo)
+    }
+
+    /// Calls `f` with the EM torque of every candidate that can be feasible, in
+    /// [`Candidates::engine_on`]'s order ([`EngineOnGrid::split`] tells which are).
+    #[inline]
+    pub fn for_each_em_torque(&self, mut f: impl FnMut(f64)) {
+        if self.ice_max_nm > 0.0 {
+            f(0.0);
+        }
+        for k in self.grid_indices() {
+            f(self.grid_torque_nm(k));
+        }
+        if self.grid_points > 0 {
+            f(self.rest_nm);
+        }
+    }
+
+    /// Eq. 10 for the EM at `t_em`: the split with the engine giving the rest, if the engine's
+    /// torque is within its full load and the EM's within its envelope.
+    #[inline]
+    pub fn split(&self, t_em: f64) -> Option<Split> {
+        let step = &self.step;
+        let t_ice = if self.direct {
+            step.shaft_torque_nm - t_em
+        } else {
+            staged_engine_torque_nm(&self.layout, step, t_em)
+        };
+        (t_ice >= 0.0
+            && t_ice <= self.ice_max_nm
+            && t_em.abs() <= self.em_max_nm
+            && (self.direct || staged_em_torque_allowed(&self.layout, step, t_em)))
+        .then_some(Split {
+            engine_on: true,
+            engine_torque_nm: t_ice,
+            em_torque_nm: t_em,
+        })
+    }
+}
+
+/// The first index in `0..n` where `holds` is false, for a `holds` true on a prefix (`n` if
+/// it holds everywhere).
+fn first_false(n: usize, holds: impl Fn(usize) -> bool) -> usize {
+    let (mut lo, mut hi) = (0, n);
+    while lo < hi {
+        let mid = lo + (hi - lo) / 2;
+        if holds(mid) {
+            lo = mid + 1;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
 }
 
 /// The engine torque for `t_em` in a layout with a stage between the EM and the engine's
 /// shaft (P0, P3, P4), out of line: the per-candidate loop of P1 and P2, the paper's, stays
 /// small enough to be inlined whole.
 #[inline(never)]
-fn staged_engine_torque_nm(layout: Layout, step: &StepDemand, t_em: f64) -> f64 {
+fn staged_engine_torque_nm(layout: &Layout, step: &StepDemand, t_em: f64) -> f64 {
     layout.engine_torque_nm(step, t_em)
 }
 
 /// [`Layout::allows_em_torque`], out of line as [`staged_engine_torque_nm`].
 #[inline(never)]
-fn staged_em_torque_allowed(layout: Layout, step: &StepDemand, t_em: f64) -> bool {
+fn staged_em_torque_allowed(layout: &Layout, step: &StepDemand, t_em: f64) -> bool {
     layout.allows_em_torque(step, t_em)
 }

@@ -69,7 +69,14 @@ pub fn equivalent_fuel_rate_g_s(
     lower_heating_value_j_kg: f64,
     ice_max_efficiency: f64,
 ) -> f64 {
-    em_electric_power_w / (lower_heating_value_j_kg * 1e-3 * ice_max_efficiency)
+    em_electric_power_w / fuel_equivalent_energy_j_g(lower_heating_value_j_kg, ice_max_efficiency)
+}
+
+/// Eq. 9's denominator, `Q_lhv eta_ICE,max`: the electrical energy a gram of fuel stands for,
+/// J/g (constant over a run, so a loop over candidates divides by it without recomputing it).
+#[inline]
+pub fn fuel_equivalent_energy_j_g(lower_heating_value_j_kg: f64, ice_max_efficiency: f64) -> f64 {
+    lower_heating_value_j_kg * 1e-3 * ice_max_efficiency
 }
 
 /// Paper eq. 8: the equivalent fuel flow of a candidate.
@@ -264,25 +271,34 @@ impl Ecms<'_> {
                 best.offer(s * equivalent_fuel_rate_g_s(p_em, lhv, eta_max), split);
             }
         }
-        let engine = self.engine;
-        let row = engine.fuel_map_g_s.row_at(w);
+        let fuel_row = self.engine.fuel_row(w);
         let motor = self.motor.at_speed(w_em);
-        candidates.engine_on(step, window).for_each(|split| {
-            let p_em = motor.electric_power_w(split.em_torque_nm);
-            let electric_g_s = equivalent_fuel_rate_g_s(p_em, lhv, eta_max);
-            // A fuel flow is never negative (the spec checks the map's values), so a candidate
-            // whose electric part alone costs what the best does cannot win: its fuel map
-            // lookup is skipped, and the choice is the same.
-            if !best.would_take(s * electric_g_s) {
-                return;
-            }
-            let fuel = engine.fuel_rate_on_row_g_s(row, w, split.engine_torque_nm) + start_g_s;
-            let cost = equivalent_consumption_g_s(fuel, s, electric_g_s);
-            // The battery check (eq. 7, a square root) only for a candidate that would win.
-            if best.would_take(cost) && candidates.battery_allows(ocv_v, soc, dt, p_em, window) {
-                best.offer(cost, split);
-            }
-        });
+        let eq9_j_g = fuel_equivalent_energy_j_g(lhv, eta_max);
+        let on = candidates.engine_on_grid(step, window);
+        // One loop over the torque grid with the candidate's pricing inlined in it.
+        on.for_each_em_torque(
+            #[inline(always)]
+            |t_em| {
+                let Some(split) = on.split(t_em) else {
+                    return;
+                };
+                let p_em = motor.electric_power_w(t_em);
+                let electric_g_s = p_em / eq9_j_g;
+                // A fuel flow is never negative (the spec checks the map's values), so a candidate
+                // whose electric part alone costs what the best does cannot win: its fuel map
+                // lookup is skipped, and the choice is the same.
+                if !best.would_take(s * electric_g_s) {
+                    return;
+                }
+                let fuel = fuel_row.fuel_rate_g_s(split.engine_torque_nm) + start_g_s;
+                let cost = equivalent_consumption_g_s(fuel, s, electric_g_s);
+                // The battery check (eq. 7, a square root) only for a candidate that would win.
+                if best.would_take(cost) && candidates.battery_allows(ocv_v, soc, dt, p_em, window)
+                {
+                    best.offer(cost, split);
+                }
+            },
+        );
         best.split()
     }
 }

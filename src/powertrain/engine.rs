@@ -7,7 +7,7 @@
 //! revolution), which gives the idle flow at the idle speed.
 
 use super::engine_start::EngineStarts;
-use crate::table::{Table1, Table2};
+use crate::table::{Row, Table1, Table2};
 
 /// Fuel properties.
 #[derive(Debug, Clone, PartialEq)]
@@ -95,34 +95,55 @@ impl Engine {
 
     /// Fuel flow at a working point, g/s (see the module docs for the points off the map).
     pub fn fuel_rate_g_s(&self, speed_rad_s: f64, torque_nm: f64) -> f64 {
-        self.fuel_rate_on_row_g_s(
-            self.fuel_map_g_s.row_at(speed_rad_s),
-            speed_rad_s,
-            torque_nm,
-        )
+        self.fuel_row(speed_rad_s).fuel_rate_g_s(torque_nm)
     }
 
-    /// As `fuel_rate_g_s`, with the map's speed weights already found by `Table2::row_at`.
-    /// Never negative (the map's values are checked to be, and every path below scales them by
-    /// non-negative factors): the ECMS skips the lookup of a candidate whose electric part alone
-    /// cannot win, which relies on it.
+    /// The fuel map at one speed, for the many torques a manager tries at it: the map's speed
+    /// weights found once.
     #[inline]
-    pub fn fuel_rate_on_row_g_s(&self, row: (usize, f64), speed_rad_s: f64, torque_nm: f64) -> f64 {
+    pub fn fuel_row(&self, speed_rad_s: f64) -> FuelRow<'_> {
         let map = &self.fuel_map_g_s;
-        let lowest_torque_nm = map.y()[0];
+        let (i, wx) = map.row_at(speed_rad_s);
+        FuelRow {
+            engine: self,
+            row: map.row(i, wx),
+            speed_rad_s,
+            lowest_torque_nm: map.y()[0],
+            lowest_speed_rad_s: map.x()[0],
+        }
+    }
+}
+
+/// An engine at one speed (see [`Engine::fuel_row`]).
+#[derive(Debug, Clone, Copy)]
+pub struct FuelRow<'a> {
+    engine: &'a Engine,
+    row: Row<'a>,
+    speed_rad_s: f64,
+    lowest_torque_nm: f64,
+    lowest_speed_rad_s: f64,
+}
+
+impl FuelRow<'_> {
+    /// Fuel flow at this speed and `torque_nm`, g/s (see the module docs for the points off the
+    /// map). Never negative (the map's values are checked to be, and every path below scales
+    /// them by non-negative factors): the ECMS skips the lookup of a candidate whose electric
+    /// part alone cannot win, which relies on it.
+    #[inline(always)]
+    pub fn fuel_rate_g_s(&self, torque_nm: f64) -> f64 {
+        let (w, lowest_torque_nm) = (self.speed_rad_s, self.lowest_torque_nm);
         let flow = if torque_nm >= lowest_torque_nm {
-            map.eval_row(row, torque_nm)
+            self.row.eval(torque_nm)
         } else {
-            let motoring_nm = self.motoring_torque_nm(speed_rad_s);
+            let motoring_nm = self.engine.motoring_torque_nm(w);
             if torque_nm <= motoring_nm {
                 return 0.0;
             }
-            map.eval_row(row, lowest_torque_nm) * (torque_nm - motoring_nm)
+            self.row.eval(lowest_torque_nm) * (torque_nm - motoring_nm)
                 / (lowest_torque_nm - motoring_nm)
         };
-        let lowest_speed = map.x()[0];
-        if speed_rad_s < lowest_speed {
-            flow * speed_rad_s / lowest_speed
+        if w < self.lowest_speed_rad_s {
+            flow * w / self.lowest_speed_rad_s
         } else {
             flow
         }

@@ -31,7 +31,7 @@ pub struct AtSpeed<'a> {
 
 impl AtSpeed<'_> {
     /// Machine and inverter losses at `torque_nm`, W (see the module docs).
-    #[inline]
+    #[inline(always)]
     pub fn loss_w(&self, torque_nm: f64) -> f64 {
         let m = self.motor;
         if let Some(map) = &m.loss_map {
@@ -45,7 +45,7 @@ impl AtSpeed<'_> {
 
     /// Electrical power drawn at the inverter's DC side at `torque_nm`, W (see
     /// [`Motor::electric_power_w`]).
-    #[inline]
+    #[inline(always)]
     pub fn electric_power_w(&self, torque_nm: f64) -> f64 {
         torque_nm * self.speed_rad_s + self.loss_w(torque_nm)
     }

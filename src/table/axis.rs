@@ -56,7 +56,7 @@ impl Axis {
 
     /// Position of `x`: the lower node index and the weight of the upper node, in [0, 1];
     /// clamped to the ends, and the first node for NaN.
-    #[inline]
+    #[inline(always)]
     pub fn locate(&self, x: f64) -> (usize, f64) {
         let axis = &self.nodes;
         let last = axis.len() - 1;
@@ -69,7 +69,9 @@ impl Axis {
         // The interval [axis[i], axis[i + 1]) that holds x (axis[0] < x < axis[last]).
         let i = match self.even {
             Some((first, per_spacing)) => {
-                let mut i = (((x - first) * per_spacing) as usize).min(last - 1);
+                // The guess is in (0, last] (axis[0] < x < axis[last]): through u32, the
+                // cheaper conversion, the same index for any axis shorter than 2^32 nodes.
+                let mut i = (((x - first) * per_spacing) as u32 as usize).min(last - 1);
                 while axis[i] > x {
                     i -= 1;
                 }

@@ -33,14 +33,25 @@ fn check_values(values: &[f64]) -> Result<(), TableError> {
 }
 
 /// `a + w (b - a)` for `w` in [0, 1]: exactly `a` and `b` at the ends and never outside them.
-#[inline]
+/// The bounds are ordered by one comparison: `a` and `b` are finite (the tables check their
+/// values), so this is `clamp(a.min(b), a.max(b))` to the bit (where `a == b` the sum is `a`
+/// and no bound applies), without the NaN handling of `min`, `max` and `clamp`.
+#[inline(always)]
 fn lerp(a: f64, b: f64, w: f64) -> f64 {
     if w == 0.0 {
         a
     } else if w == 1.0 {
         b
     } else {
-        (a + w * (b - a)).clamp(a.min(b), a.max(b))
+        let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+        let x = a + w * (b - a);
+        if x < lo {
+            lo
+        } else if x > hi {
+            hi
+        } else {
+            x
+        }
     }
 }
 
@@ -92,6 +103,31 @@ impl Table1 {
             x: self.x.scaled(factor),
             y: self.y.clone(),
         }
+    }
+}
+
+/// A [`Table2`] at one `x`: bilinear interpolation in `y` between the two rows around it.
+#[derive(Debug, Clone, Copy)]
+pub struct Row<'a> {
+    y: &'a Axis,
+    /// The values from z(x_i, y_0) on, column by column.
+    columns: &'a [f64],
+    stride: usize,
+    wx: f64,
+}
+
+impl Row<'_> {
+    /// z at this row's `x` and at `y`: along `y` on both rows, then between them.
+    #[inline(always)]
+    pub fn eval(&self, y: f64) -> f64 {
+        let (j, wy) = self.y.locate(y);
+        let at = j * self.stride;
+        let (z00, z10) = (self.columns[at], self.columns[at + 1]);
+        let (z01, z11) = (
+            self.columns[at + self.stride],
+            self.columns[at + self.stride + 1],
+        );
+        lerp(lerp(z00, z01, wy), lerp(z10, z11, wy), self.wx)
     }
 }
 
@@ -154,12 +190,20 @@ impl Table2 {
     /// z at the `x` position given by [`Table2::row_at`] and at `y`.
     #[inline]
     pub fn eval_row(&self, (i, wx): (usize, f64), y: f64) -> f64 {
-        let (j, wy) = self.y.locate(y);
-        let z00 = self.z[(i, j)];
-        let z01 = self.z[(i, j + 1)];
-        let z10 = self.z[(i + 1, j)];
-        let z11 = self.z[(i + 1, j + 1)];
-        lerp(lerp(z00, z01, wy), lerp(z10, z11, wy), wx)
+        self.row(i, wx).eval(y)
+    }
+
+    /// The table at the `x` position `(i, wx)` of [`Table2::row_at`], for many `y` at one `x`.
+    #[inline]
+    pub fn row(&self, i: usize, wx: f64) -> Row<'_> {
+        let nx = self.z.nrows();
+        Row {
+            y: &self.y,
+            // The values are stored by column: z(x_i, y_j) at `i + j nx`, z(x_i+1, y_j) next.
+            columns: &self.z.as_slice()[i..],
+            stride: nx,
+            wx,
+        }
     }
 
     /// The largest value of the table.
