@@ -208,6 +208,9 @@ impl Candidates<'_> {
     }
 }
 
+/// The most EM torques [`EngineOnGrid::for_each_em_torques`] gives at a time.
+pub const GRID_CHUNK: usize = 32;
+
 /// The engine-on candidates of one step (see [`Candidates::engine_on`]).
 #[derive(Debug, Clone, Copy)]
 pub struct EngineOnGrid {
@@ -256,18 +259,27 @@ impl EngineOnGrid {
         lo..hi.max(lo)
     }
 
-    /// Calls `f` with the EM torque of every candidate that can be feasible, in
-    /// [`Candidates::engine_on`]'s order ([`EngineOnGrid::split`] tells which are).
+    /// Calls `f` with the EM torques of every candidate that can be feasible, in
+    /// [`Candidates::engine_on`]'s order ([`EngineOnGrid::split`] tells which are), at most
+    /// [`GRID_CHUNK`] at a time: a manager prices each slice in loops the compiler vectorises.
     #[inline]
-    pub fn for_each_em_torque(&self, mut f: impl FnMut(f64)) {
+    pub fn for_each_em_torques(&self, mut f: impl FnMut(&[f64])) {
         if self.ice_max_nm > 0.0 {
-            f(0.0);
+            f(&[0.0]);
         }
-        for k in self.grid_indices() {
-            f(self.grid_torque_nm(k));
+        let mut torques = [0.0; GRID_CHUNK];
+        let grid = self.grid_indices();
+        let mut k = grid.start;
+        while k < grid.end {
+            let chunk = &mut torques[..(grid.end - k).min(GRID_CHUNK)];
+            for (t, j) in chunk.iter_mut().zip(k..) {
+                *t = self.grid_torque_nm(j);
+            }
+            f(chunk);
+            k += chunk.len();
         }
         if self.grid_points > 0 {
-            f(self.rest_nm);
+            f(&[self.rest_nm]);
         }
     }
 
@@ -320,4 +332,110 @@ fn staged_engine_torque_nm(layout: &Layout, step: &StepDemand, t_em: f64) -> f64
 #[inline(never)]
 fn staged_em_torque_allowed(layout: &Layout, step: &StepDemand, t_em: f64) -> bool {
     layout.allows_em_torque(step, t_em)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cycle::{Cycle, Standard};
+    use crate::demand::Demand;
+    use crate::powertrain::layout::LayoutKind;
+    use crate::vehicle::Vehicle;
+
+    fn shipped(file: &str) -> Vehicle {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("vehicles")
+            .join(file);
+        crate::spec::load(&path).unwrap()
+    }
+
+    fn grid_of(v: &Vehicle) -> Candidates<'_> {
+        Candidates {
+            engine: &v.engine,
+            motor: &v.drive.motor,
+            battery: &v.drive.battery,
+            layout: v.layout,
+            auxiliary_power_w: v.auxiliary.battery_power_w(),
+            torque_grid_points: v.drive.ecms.torque_grid_points,
+            electric_drive_max_speed_m_s: v.drive.ecms.electric_drive_max_speed_m_s,
+        }
+    }
+
+    /// The traction steps of the WLTC and US06 on a vehicle, each at several shares of its
+    /// torque (generating, none, part, full and beyond the engine's reach).
+    fn traction_steps(v: &Vehicle) -> Vec<StepDemand> {
+        let mut out = Vec::new();
+        for cycle in [
+            Cycle::wltc_class3b(),
+            Standard::by_name("us06").unwrap().cycle(),
+        ] {
+            let demand = Demand::new(v, &cycle, v.drive.battery.mass_kg());
+            for step in demand.steps.iter().filter(|s| s.kind == StepKind::Traction) {
+                for fraction in [-0.5, 0.0, 0.3, 1.0, 2.5] {
+                    out.push(step.with_torque_scaled(fraction));
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn grid_indices_are_exactly_the_feasible_grid_in_p1_and_p2() {
+        for file in ["p2_phev.toml", "p2_mhev.toml"] {
+            for kind in [LayoutKind::P1, LayoutKind::P2] {
+                let v = shipped(file).with_layout(kind).unwrap();
+                let grid = grid_of(&v);
+                let (mut feasible_total, mut partial_steps) = (0, 0);
+                for step in traction_steps(&v) {
+                    let on = grid.engine_on_grid(&step, true);
+                    let feasible: Vec<usize> = (0..on.grid_points)
+                        .filter(|&k| on.split(on.grid_torque_nm(k)).is_some())
+                        .collect();
+                    assert_eq!(on.grid_indices().collect::<Vec<_>>(), feasible);
+                    feasible_total += feasible.len();
+                    partial_steps += usize::from(!feasible.is_empty() && feasible.len() < 41);
+                }
+                // the sweep reaches both bounds of eq. 10 and steps with none feasible
+                assert!(
+                    feasible_total > 10_000 && partial_steps > 1_000,
+                    "{file} {kind:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_em_torques_in_slices_are_engine_on_s_candidates_in_every_layout() {
+        let kinds = [
+            LayoutKind::P0,
+            LayoutKind::P1,
+            LayoutKind::P2,
+            LayoutKind::P3,
+            LayoutKind::P4,
+        ];
+        for kind in kinds {
+            let v = shipped("p2_phev.toml").with_layout(kind).unwrap();
+            let grid = grid_of(&v);
+            for step in traction_steps(&v).iter().step_by(7) {
+                for with_grid in [true, false] {
+                    let on = grid.engine_on_grid(step, with_grid);
+                    let bits = |s: Split| {
+                        let Split {
+                            engine_on,
+                            engine_torque_nm: ice,
+                            em_torque_nm: em,
+                        } = s;
+                        (engine_on, ice.to_bits(), em.to_bits())
+                    };
+                    let mut sliced = Vec::new();
+                    on.for_each_em_torques(|torques| {
+                        assert!(!torques.is_empty() && torques.len() <= GRID_CHUNK);
+                        sliced.extend(torques.iter().filter_map(|&t| on.split(t)).map(bits));
+                    });
+                    let listed: Vec<_> = grid.engine_on(step, with_grid).map(bits).collect();
+                    assert_eq!(sliced, listed, "{kind:?}");
+                }
+            }
+        }
+    }
 }

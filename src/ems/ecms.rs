@@ -20,6 +20,8 @@
 //! running at zero torque (coupled where the converter couples it, else idling), the EM's
 //! choice unchanged. Where a held engine cannot run (its shaft below idle), it stops.
 
+mod traction;
+
 use super::candidates::Candidates;
 use super::engine_state::EngineState;
 use super::{Decision, EnergyManager, Shortfall, Split};
@@ -241,8 +243,8 @@ impl Ecms<'_> {
     }
 
     /// The traction candidate of least equivalent consumption, if any is allowed; `electric`
-    /// offers the EM alone with the engine decoupled. Outside the SoC window (`window` false) only the engine
-    /// alone is offered.
+    /// offers the EM alone with the engine decoupled. Outside the SoC window (`window` false)
+    /// only the engine alone is offered.
     fn best_traction(
         &self,
         step: &StepDemand,
@@ -250,56 +252,7 @@ impl Ecms<'_> {
         window: bool,
         electric: bool,
     ) -> Option<Split> {
-        let At {
-            soc,
-            s,
-            ocv_v,
-            start_g_s,
-        } = at;
-        let (w, dt) = (step.shaft_speed_rad_s, step.duration_s);
-        let lhv = self.engine.fuel.lower_heating_value_j_kg;
-        let eta_max = self.settings.ice_max_efficiency;
-        let candidates = self.candidates();
-        let w_em = candidates.em_speed_rad_s(step);
-        let mut best = Cheapest::default();
-        if electric
-            && window
-            && let Some(split) = candidates.electric(step)
-        {
-            let p_em = self.motor.electric_power_w(w_em, split.em_torque_nm);
-            if candidates.battery_allows(ocv_v, soc, dt, p_em, window) {
-                best.offer(s * equivalent_fuel_rate_g_s(p_em, lhv, eta_max), split);
-            }
-        }
-        let fuel_row = self.engine.fuel_row(w);
-        let motor = self.motor.at_speed(w_em);
-        let eq9_j_g = fuel_equivalent_energy_j_g(lhv, eta_max);
-        let on = candidates.engine_on_grid(step, window);
-        // One loop over the torque grid with the candidate's pricing inlined in it.
-        on.for_each_em_torque(
-            #[inline(always)]
-            |t_em| {
-                let Some(split) = on.split(t_em) else {
-                    return;
-                };
-                let p_em = motor.electric_power_w(t_em);
-                let electric_g_s = p_em / eq9_j_g;
-                // A fuel flow is never negative (the spec checks the map's values), so a candidate
-                // whose electric part alone costs what the best does cannot win: its fuel map
-                // lookup is skipped, and the choice is the same.
-                if !best.would_take(s * electric_g_s) {
-                    return;
-                }
-                let fuel = fuel_row.fuel_rate_g_s(split.engine_torque_nm) + start_g_s;
-                let cost = equivalent_consumption_g_s(fuel, s, electric_g_s);
-                // The battery check (eq. 7, a square root) only for a candidate that would win.
-                if best.would_take(cost) && candidates.battery_allows(ocv_v, soc, dt, p_em, window)
-                {
-                    best.offer(cost, split);
-                }
-            },
-        );
-        best.split()
+        traction::Traction::of(self, step, at, window).cheapest(electric)
     }
 }
 

@@ -33,10 +33,16 @@ impl AtSpeed<'_> {
     /// Machine and inverter losses at `torque_nm`, W (see the module docs).
     #[inline(always)]
     pub fn loss_w(&self, torque_nm: f64) -> f64 {
-        let m = self.motor;
-        if let Some(map) = &m.loss_map {
+        if let Some(map) = &self.motor.loss_map {
             return map.loss_w(self.speed_rad_s, torque_nm);
         }
+        self.fractions_loss_w(torque_nm)
+    }
+
+    /// The loss fractions' losses at `torque_nm`, W (the machine without a loss map).
+    #[inline(always)]
+    fn fractions_loss_w(&self, torque_nm: f64) -> f64 {
+        let m = self.motor;
         let tau = torque_nm.abs() / m.peak_torque_nm;
         let l = &m.losses;
         let switching = if torque_nm != 0.0 { l.constant } else { 0.0 };
@@ -48,6 +54,24 @@ impl AtSpeed<'_> {
     #[inline(always)]
     pub fn electric_power_w(&self, torque_nm: f64) -> f64 {
         torque_nm * self.speed_rad_s + self.loss_w(torque_nm)
+    }
+}
+
+impl AtSpeed<'_> {
+    /// [`AtSpeed::electric_power_w`] of every torque into `out` (as long), bit for bit, in a
+    /// loop the compiler vectorises where the machine has no loss map.
+    #[inline]
+    pub fn electric_powers_w(&self, torques_nm: &[f64], out: &mut [f64]) {
+        let pairs = out.iter_mut().zip(torques_nm);
+        if self.motor.loss_map.is_some() {
+            for (p, &t) in pairs {
+                *p = self.electric_power_w(t);
+            }
+        } else {
+            for (p, &t) in pairs {
+                *p = t * self.speed_rad_s + self.fractions_loss_w(t);
+            }
+        }
     }
 }
 
@@ -215,6 +239,27 @@ mod tests {
         assert_relative_eq!(m.efficiency(w, -350.0), (p0 - loss) / p0, epsilon = 1e-12);
         // zero torque: the inverter idles, iron and windage remain
         assert_relative_eq!(m.loss_w(w, 0.0), p0 * (0.0197 + 0.0049), epsilon = 1e-6);
+    }
+
+    #[test]
+    fn powers_in_a_slice_are_the_per_torque_powers_to_the_bit() {
+        for m in [table3(), table3().scaled(152.8, 1500.0 * RPM_TO_RAD_S)] {
+            for i in 0..=60 {
+                let w = m.max_speed_rad_s * f64::from(i) / 60.0;
+                let at = m.at_speed(w);
+                let t_max = m.max_torque_nm(w);
+                // the grid across the envelope, zero torque (no switching loss) and beyond
+                let torques: Vec<f64> = (0..=43)
+                    .map(|k| -1.1 * t_max + 2.2 * t_max * f64::from(k) / 43.0)
+                    .chain([0.0, -0.0, 1e-300])
+                    .collect();
+                let mut powers = vec![f64::NAN; torques.len()];
+                at.electric_powers_w(&torques, &mut powers);
+                for (&t, p) in torques.iter().zip(powers) {
+                    assert_eq!(p.to_bits(), m.electric_power_w(w, t).to_bits(), "{w} {t}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -267,6 +267,70 @@ mod tests {
     }
 
     #[test]
+    fn lerp_is_clamp_of_min_and_max_to_the_bit() {
+        let reference = |a: f64, b: f64, w: f64| {
+            if w == 0.0 {
+                a
+            } else if w == 1.0 {
+                b
+            } else {
+                (a + w * (b - a)).clamp(a.min(b), a.max(b))
+            }
+        };
+        let ends = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.1,
+            0.3,
+            1e-300,
+            2.5e6,
+            -7.25,
+            1.0 + f64::EPSILON,
+        ];
+        for &a in &ends {
+            for &b in &ends {
+                for k in 0..=64 {
+                    let w = f64::from(k) / 64.0;
+                    for w in [w, w.next_up().min(1.0), w.next_down().max(0.0)] {
+                        assert_eq!(lerp(a, b, w).to_bits(), reference(a, b, w).to_bits());
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_row_evaluates_as_the_table() {
+        let x = vec![1000.0, 1500.0, 2000.0, 3000.0];
+        let y = vec![0.0, 10.0, 20.0, 30.0, 40.0];
+        let rows: Vec<Vec<f64>> = (0..4)
+            .map(|i| {
+                (0..5)
+                    .map(|j| 0.37 * (i * i) as f64 + 1.3 * j as f64 + 0.1)
+                    .collect()
+            })
+            .collect();
+        let t = Table2::new(x, y, &rows).unwrap();
+        for xi in (900..=3100).step_by(37) {
+            let (i, wx) = t.row_at(f64::from(xi));
+            let row = t.row(i, wx);
+            for yj in -5..=45 {
+                let y = f64::from(yj) * 0.97;
+                let (j, wy) = t.y.locate(y);
+                let z = &t.z;
+                let by_matrix = lerp(
+                    lerp(z[(i, j)], z[(i, j + 1)], wy),
+                    lerp(z[(i + 1, j)], z[(i + 1, j + 1)], wy),
+                    wx,
+                );
+                assert_eq!(row.eval(y).to_bits(), by_matrix.to_bits());
+            }
+        }
+    }
+
+    #[test]
     fn bad_axes_and_shapes_are_refused() {
         assert_eq!(
             Table1::new(vec![0.0], vec![1.0]),
