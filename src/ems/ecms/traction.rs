@@ -61,12 +61,11 @@ impl<'a> Traction<'a> {
             }
         }
         let on = &self.on;
+        let (mut p_em_w, mut electric_g_s) = ([0.0; GRID_CHUNK], [0.0; GRID_CHUNK]);
         on.for_each_em_torques(|torques| {
             let n = torques.len();
-            let mut p_em_w = [0.0; GRID_CHUNK];
             let p_em_w = &mut p_em_w[..n];
             self.motor.electric_powers_w(torques, p_em_w);
-            let mut electric_g_s = [0.0; GRID_CHUNK];
             let electric_g_s = &mut electric_g_s[..n];
             for (e, &p) in electric_g_s.iter_mut().zip(p_em_w.iter()) {
                 // Eq. 9.
