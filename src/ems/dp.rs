@@ -65,6 +65,7 @@ mod cost_to_go;
 mod engine_states;
 mod grid;
 mod pass;
+mod problem;
 mod stage;
 mod tube;
 
@@ -76,9 +77,7 @@ use self::candidates::{
 };
 use self::columns::Columns;
 use self::engine_states::EngineStates;
-use self::grid::Grid;
-use self::pass::solve_on;
-use self::tube::Tube;
+use self::problem::Problem;
 use super::Split;
 use crate::demand::Demand;
 use crate::powertrain::step::StepDemand;
@@ -363,89 +362,5 @@ impl<'a> Dp<'a> {
             start_soc,
             target,
         })
-    }
-}
-
-/// One DP problem, solved on several grids.
-struct Problem<'a> {
-    vehicle: &'a Vehicle,
-    demand: &'a Demand,
-    tables: &'a [StepCandidates],
-    running: &'a [StepCandidates],
-    held: &'a [StepCandidates],
-    columns: &'a [Columns],
-    states: &'a EngineStates,
-    start_soc: f64,
-    target: f64,
-}
-
-impl Problem<'_> {
-    /// The DP on `points` over the band `span` widened by `half_width` either side (with the
-    /// start and target SoCs, clamped to the window), the widening doubled until the
-    /// trajectory stays two grid spacings clear of every band edge that is not the window's
-    /// (a doubling clamps the band to the window at last, so this ends). With a `guide`
-    /// (a trajectory and a half-width), each grid is solved in the tube of that half-width
-    /// about it, the half-width doubled until the trajectory stays [`TUBE_MARGIN`] of it clear
-    /// of every tube edge that is not the band's (at last the tube is the band).
-    fn widening(
-        &self,
-        span: (f64, f64),
-        mut half_width: f64,
-        points: usize,
-        guide: Option<(&[f64], f64)>,
-    ) -> Result<Solution, DpError> {
-        let battery = &self.vehicle.drive.battery;
-        let steps = self.demand.steps.len();
-        let mut widenings = 0;
-        let mut tube_widenings = 0;
-        let mut tube_half = guide.map_or(0.0, |(_, half)| half);
-        loop {
-            let lo =
-                (span.0.min(self.start_soc).min(self.target) - half_width).max(battery.soc_min);
-            let hi =
-                (span.1.max(self.start_soc).max(self.target) + half_width).min(battery.soc_max);
-            let grid = Grid::through(lo, hi, self.target, points);
-            let mut solution = loop {
-                let tube = match guide {
-                    Some((trajectory, _)) => Tube::around(&grid, trajectory, tube_half),
-                    None => Tube::whole(&grid, steps),
-                };
-                // A tube binds where the trajectory comes near its edge, or where no policy is
-                // found in it (its edge cells next to a SoC from which nothing is allowed).
-                match solve_on(self, grid, &tube) {
-                    Err(e) if tube.is_whole(&grid) => return Err(e),
-                    Ok(solution)
-                        if tube.is_whole(&grid)
-                            || tube.clears(
-                                &grid,
-                                &solution.trajectory,
-                                TUBE_MARGIN * tube_half,
-                            ) =>
-                    {
-                        break solution;
-                    }
-                    _ => {}
-                }
-                tube_half *= 2.0;
-                tube_widenings += 1;
-            };
-            // An edge counts only where the band can still grow: where it is not yet clamped
-            // to the window (the grid's own ends, moved in to a node, may stop short of it).
-            let (least, greatest) = solution.soc_range;
-            let margin = 2.0 * grid.spacing;
-            let at_edge = (lo > battery.soc_min && least < grid.soc_min + margin)
-                || (hi < battery.soc_max && greatest > grid.soc_max - margin);
-            if !at_edge {
-                solution.widenings = widenings;
-                solution.tube_widenings = tube_widenings;
-                solution.tube_half_width = match guide {
-                    Some(_) => tube_half.min(grid.soc_max - grid.soc_min),
-                    None => grid.soc_max - grid.soc_min,
-                };
-                return Ok(solution);
-            }
-            half_width *= 2.0;
-            widenings += 1;
-        }
     }
 }
