@@ -237,15 +237,14 @@ pub fn run(
             ecms_reference: ecms_run,
         });
     }
+    // The tuner's best run is the run of the tuned manager (it starts as a fresh one at the
+    // start level), so its passes keep their traces and that run is the report's.
+    let mut tuned_run = None;
     if tune_cs {
-        let quick = Options {
-            keep_trace: false,
-            ..options
-        };
         let mut start = EcmsManager::new(Ecms::of(vehicle), policy, soc);
         start.level = start_level;
         let tuned = sustain(&start, balance_fraction(cycle), |ecms| {
-            simulate(vehicle, &demand, phases, ecms, soc, quick).map(|(run, _)| run)
+            simulate(vehicle, &demand, phases, ecms, soc, options).map(|(run, _)| run)
         })
         .map_err(|e| match (e, policy) {
             (
@@ -262,8 +261,12 @@ pub fn run(
         })?;
         policy = tuned.manager.policy;
         evaluations = Some(tuned.evaluations);
+        tuned_run = Some(tuned.run);
     }
-    let run = run_with(policy, options)?;
+    let run = match tuned_run {
+        Some(run) => run,
+        None => run_with(policy, options)?,
+    };
     Ok(Simulation {
         input: SimulateInput {
             ems: if ice_only { "ice-only" } else { "ecms" },

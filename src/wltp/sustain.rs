@@ -110,7 +110,7 @@ pub fn charge_sustaining_run(
 
 /// The charge-sustaining run of `vehicle` over `demand` (one `cycle`) from `soc` driven by
 /// `start`, tuned by [`sustain`]; the run kept with its trace when `keep_trace` (the tuning's
-/// passes keep none, and the tuned manager drives once more for the trace).
+/// passes keep theirs then, and the tuner's best pass is the run: the tuned manager's).
 pub fn charge_sustaining_run_with<M: Sustaining>(
     vehicle: &Vehicle,
     cycle: &Cycle,
@@ -119,19 +119,12 @@ pub fn charge_sustaining_run_with<M: Sustaining>(
     start: M,
     keep_trace: bool,
 ) -> Result<Sustained<M>, TuneError> {
-    let run = |manager: M, keep_trace: bool| {
-        let options = Options {
-            allow_misses: false,
-            keep_trace,
-        };
+    let options = Options {
+        allow_misses: false,
+        keep_trace,
+    };
+    let run = |manager: M| {
         simulate(vehicle, demand, cycle.phases.len(), manager, soc, options).map(|(run, _)| run)
     };
-    let sustained = sustain(&start, balance_fraction(cycle), |m| run(m, false))?;
-    if !keep_trace {
-        return Ok(sustained);
-    }
-    Ok(Sustained {
-        run: run(sustained.manager.clone(), true)?,
-        ..sustained
-    })
+    sustain(&start, balance_fraction(cycle), run)
 }
