@@ -102,18 +102,26 @@ pub fn simulate<M: EnergyManager>(
     vehicle: &Vehicle,
     demand: &Demand,
     phases: usize,
-    mut manager: M,
+    manager: M,
     soc: f64,
     options: Options,
 ) -> Result<(Run, M), TraceMiss> {
-    let run = step_through(
-        vehicle,
-        demand,
-        phases,
-        Plant::Hybrid(&mut manager),
-        soc,
-        options,
-    )?;
+    simulate_observed(vehicle, demand, phases, manager, soc, options, |_| {})
+}
+
+/// As [`simulate`], handing each step's record to `observe` as it is made, whether or not the
+/// trace is kept: what a caller takes from every step (a peak) without keeping the trace.
+pub fn simulate_observed<M: EnergyManager>(
+    vehicle: &Vehicle,
+    demand: &Demand,
+    phases: usize,
+    mut manager: M,
+    soc: f64,
+    options: Options,
+    observe: impl FnMut(&StepRecord),
+) -> Result<(Run, M), TraceMiss> {
+    let plant = Plant::Hybrid(&mut manager);
+    let run = step_through(vehicle, demand, phases, plant, soc, options, observe)?;
     Ok((run, manager))
 }
 
@@ -126,7 +134,15 @@ pub fn simulate_conventional(
     soc: f64,
     options: Options,
 ) -> Result<Run, TraceMiss> {
-    step_through(vehicle, demand, phases, Plant::Conventional, soc, options)
+    step_through(
+        vehicle,
+        demand,
+        phases,
+        Plant::Conventional,
+        soc,
+        options,
+        |_| {},
+    )
 }
 
 /// Runs `demand` (one cycle) through `plant`, starting at `soc`: the loop.
@@ -137,6 +153,7 @@ fn step_through(
     mut plant: Plant<'_>,
     soc: f64,
     options: Options,
+    mut observe: impl FnMut(&StepRecord),
 ) -> Result<Run, TraceMiss> {
     let soc_start = soc;
     let mut phase_totals = vec![Totals::default(); phases.max(1)];
@@ -181,12 +198,14 @@ fn step_through(
         }
         phase_totals[step.phase.min(phases.max(1) - 1)] += outcome.totals;
         soc = outcome.soc_end;
+        let record = StepRecord {
+            s: s.unwrap_or(f64::NAN),
+            soc,
+            ..outcome.record
+        };
+        observe(&record);
         if options.keep_trace {
-            records.push(StepRecord {
-                s: s.unwrap_or(f64::NAN),
-                soc,
-                ..outcome.record
-            });
+            records.push(record);
         }
     }
     let totals = Totals::sum(&phase_totals);

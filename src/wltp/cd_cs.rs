@@ -32,7 +32,7 @@ use super::utility_factor::UtilityFactor;
 use crate::cycle::Cycle;
 use crate::demand::Demand;
 use crate::ems::ecms::{Ecms, EcmsManager};
-use crate::sim::{Options, Run, TraceMiss, simulate};
+use crate::sim::{Options, Run, StepRecord, Totals, TraceMiss, simulate_observed};
 use crate::vehicle::Vehicle;
 
 /// The most cycles a test may take before it is called infeasible.
@@ -209,23 +209,21 @@ pub fn run_cd_cs_test_with<M: Depleting>(
 ) -> Result<CdCsTest, CdCsError> {
     let phases = cycle.phases.len();
     let cycle_energy_j = demand.cycle_energy_j();
-    let traced = Options {
+    let options = Options {
         allow_misses: false,
-        keep_trace: true,
+        keep_trace,
     };
-    let quick = Options {
-        keep_trace: false,
-        ..traced
+    // A run and its largest EM current (eq. 7), taken from each step's record as it is made, so
+    // that no trace is kept where the report does not write one.
+    let drive = |manager: M, soc: f64| -> Result<(Run, M, f64), TraceMiss> {
+        let mut peak_a = 0.0;
+        let observe = |rec: &StepRecord| peak_a = f64::max(peak_a, em_current_a(vehicle, rec));
+        let (run, after) =
+            simulate_observed(vehicle, demand, phases, manager, soc, options, observe)?;
+        Ok((run, after, peak_a))
     };
-    // Each kept cycle's largest EM current (eq. 7), taken from its trace before the trace goes.
+    // Each kept cycle's largest EM current.
     let mut peaks_a = Vec::new();
-    let keep = |mut run: Run, peaks_a: &mut Vec<f64>| {
-        peaks_a.push(peak_em_current_a(vehicle, &run));
-        if !keep_trace {
-            run.records = Vec::new();
-        }
-        run
-    };
     // Where each cycle starts: the SoC, and the manager with its state.
     let mut starts = vec![(vehicle.drive.soc_initial, start)];
     let mut cycles = Vec::new();
@@ -234,18 +232,12 @@ pub fn run_cd_cs_test_with<M: Depleting>(
             return Err(CdCsError::NeverSustains);
         }
         let (soc, manager) = starts.last().cloned().expect("a cycle's start");
-        let (run, after) = simulate(
-            vehicle,
-            demand,
-            phases,
-            manager.next_test_cycle(),
-            soc,
-            traced,
-        )?;
+        let (run, after, peak_a) = drive(manager.next_test_cycle(), soc)?;
         match after.depletion_end(&run, cycle_energy_j) {
             None => {
                 starts.push((run.soc_end, after));
-                cycles.push(keep(run, &mut peaks_a));
+                peaks_a.push(peak_a);
+                cycles.push(run);
             }
             Some(DepletionEnd::ThisCycle) => break,
             Some(DepletionEnd::PreviousCycle) => {
@@ -262,32 +254,46 @@ pub fn run_cd_cs_test_with<M: Depleting>(
     // The transition cycle starts where the depleting ones ended, under the sustaining manager.
     let (transition_soc, depleted) = starts.pop().expect("a cycle's start");
     let sustaining = depleted.into_sustaining();
-    // Transition and confirmation cycles, both driven by the same manager.
-    let pair = |manager: M, options: Options| -> Result<(Run, Run), TraceMiss> {
-        let (transition, after) =
-            simulate(vehicle, demand, phases, manager, transition_soc, options)?;
-        let (confirmation, _) = simulate(
-            vehicle,
-            demand,
-            phases,
-            after.next_test_cycle(),
-            transition.soc_end,
-            options,
-        )?;
-        Ok((transition, confirmation))
+    // Transition and confirmation cycles, both driven by the same manager, with their peaks.
+    let pair = |manager: M| -> Result<Pair, TraceMiss> {
+        let (transition, after, transition_peak_a) = drive(manager, transition_soc)?;
+        let soc = transition.soc_end;
+        let (confirmation, _, confirmation_peak_a) = drive(after.next_test_cycle(), soc)?;
+        Ok(Pair {
+            transition,
+            confirmation,
+            peaks_a: [transition_peak_a, confirmation_peak_a],
+        })
     };
-    // Tuned on the confirmation cycle's balance (the one charge-sustaining procedure).
+    // Tuned on the confirmation cycle's balance (the one charge-sustaining procedure). Each
+    // pass's transition cycle and peaks are kept aside, so that the tuned pass, the tuned
+    // manager's pair, is not driven again.
+    let mut passes = Vec::new();
     let tuned = sustain(&sustaining, balance_fraction(cycle), |m| {
-        pair(m, quick).map(|(_, c)| c)
+        pair(m).map(|p| {
+            passes.push((totals_of(&p.confirmation), p.transition, p.peaks_a));
+            p.confirmation
+        })
     })
     .map_err(|e| match e {
         super::charge_sustaining::TuneError::Miss(m) => CdCsError::Miss(m),
         other => CdCsError::Tune(other.to_string()),
     })?;
     let (s_mid, evaluations) = (tuned.tuned, tuned.evaluations);
-    let (transition, confirmation) = pair(tuned.manager, traced)?;
-    cycles.push(keep(transition, &mut peaks_a));
-    cycles.push(keep(confirmation, &mut peaks_a));
+    let key = totals_of(&tuned.run);
+    let mut same = passes.into_iter().filter(|(k, ..)| *k == key);
+    let tuned_pair = match (same.next(), same.next()) {
+        (Some((_, transition, peaks_a)), None) => Pair {
+            transition,
+            confirmation: tuned.run,
+            peaks_a,
+        },
+        // two passes alike in every total cannot be told apart: the tuned manager drives again
+        _ => pair(tuned.manager)?,
+    };
+    cycles.push(tuned_pair.transition);
+    cycles.push(tuned_pair.confirmation);
+    peaks_a.extend(tuned_pair.peaks_a);
     let peak_em_current_a = peaks_a.iter().copied().fold(0.0, f64::max);
     let (results, phase_results) = evaluate(
         vehicle,
@@ -304,17 +310,36 @@ pub fn run_cd_cs_test_with<M: Depleting>(
     })
 }
 
-/// The largest EM current of a run at the pack's nominal voltage, by eq. 7, from its trace.
-fn peak_em_current_a(vehicle: &Vehicle, run: &Run) -> f64 {
-    let battery = &vehicle.drive.battery;
-    let motor = &vehicle.drive.motor;
-    run.records
-        .iter()
-        .map(|rec| {
-            let p = motor.electric_power_w(rec.em_speed_rad_s, rec.em_torque_nm);
-            battery.current_at_nominal_voltage_a(p)
-        })
-        .fold(0.0, f64::max)
+/// The EM current of one step at the pack's nominal voltage, by eq. 7.
+fn em_current_a(vehicle: &Vehicle, rec: &StepRecord) -> f64 {
+    let p = vehicle
+        .drive
+        .motor
+        .electric_power_w(rec.em_speed_rad_s, rec.em_torque_nm);
+    vehicle.drive.battery.current_at_nominal_voltage_a(p)
+}
+
+/// The transition and confirmation cycles of one tuning pass, with their largest EM currents.
+struct Pair {
+    transition: Run,
+    confirmation: Run,
+    peaks_a: [f64; 2],
+}
+
+/// What tells one run from another without its trace: its totals, per phase and whole, its SoC
+/// at both ends and its range of `s`.
+type RunKey = (Vec<Totals>, Totals, f64, f64, Option<(f64, f64)>);
+
+fn totals_of(run: &Run) -> RunKey {
+    let Run {
+        phases,
+        totals,
+        soc_start,
+        soc_end,
+        s_range,
+        ..
+    } = run;
+    (phases.clone(), *totals, *soc_start, *soc_end, *s_range)
 }
 
 /// The regulation's results from the cycles 1..=n+1 of a test, tuned to `(S_mid, tuner
