@@ -28,11 +28,12 @@ use super::charge_sustaining::{CsCheck, balance_fraction};
 use super::depleting::{Depleting, DepletionEnd};
 use super::ovc::{charge_depleting_range_km, equivalent_all_electric_range_km, weighted_value};
 use super::sustain::sustain;
+use super::tuned_pair::{Pair, run_key};
 use super::utility_factor::UtilityFactor;
 use crate::cycle::Cycle;
 use crate::demand::Demand;
 use crate::ems::ecms::{Ecms, EcmsManager};
-use crate::sim::{Options, Run, StepRecord, Totals, TraceMiss, simulate_observed};
+use crate::sim::{Options, Run, StepRecord, TraceMiss, simulate_observed};
 use crate::vehicle::Vehicle;
 
 /// The most cycles a test may take before it is called infeasible.
@@ -271,7 +272,7 @@ pub fn run_cd_cs_test_with<M: Depleting>(
     let mut passes = Vec::new();
     let tuned = sustain(&sustaining, balance_fraction(cycle), |m| {
         pair(m).map(|p| {
-            passes.push((totals_of(&p.confirmation), p.transition, p.peaks_a));
+            passes.push((run_key(&p.confirmation), p.transition, p.peaks_a));
             p.confirmation
         })
     })
@@ -280,7 +281,7 @@ pub fn run_cd_cs_test_with<M: Depleting>(
         other => CdCsError::Tune(other.to_string()),
     })?;
     let (s_mid, evaluations) = (tuned.tuned, tuned.evaluations);
-    let key = totals_of(&tuned.run);
+    let key = run_key(&tuned.run);
     let mut same = passes.into_iter().filter(|(k, ..)| *k == key);
     let tuned_pair = match (same.next(), same.next()) {
         (Some((_, transition, peaks_a)), None) => Pair {
@@ -317,29 +318,6 @@ fn em_current_a(vehicle: &Vehicle, rec: &StepRecord) -> f64 {
         .motor
         .electric_power_w(rec.em_speed_rad_s, rec.em_torque_nm);
     vehicle.drive.battery.current_at_nominal_voltage_a(p)
-}
-
-/// The transition and confirmation cycles of one tuning pass, with their largest EM currents.
-struct Pair {
-    transition: Run,
-    confirmation: Run,
-    peaks_a: [f64; 2],
-}
-
-/// What tells one run from another without its trace: its totals, per phase and whole, its SoC
-/// at both ends and its range of `s`.
-type RunKey = (Vec<Totals>, Totals, f64, f64, Option<(f64, f64)>);
-
-fn totals_of(run: &Run) -> RunKey {
-    let Run {
-        phases,
-        totals,
-        soc_start,
-        soc_end,
-        s_range,
-        ..
-    } = run;
-    (phases.clone(), *totals, *soc_start, *soc_end, *s_range)
 }
 
 /// The regulation's results from the cycles 1..=n+1 of a test, tuned to `(S_mid, tuner

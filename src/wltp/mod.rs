@@ -7,4 +7,5 @@ pub mod charge_sustaining;
 pub mod depleting;
 pub mod ovc;
 pub mod sustain;
+mod tuned_pair;
 pub mod utility_factor;
