@@ -157,11 +157,11 @@ fn svg_texts(svg: &str, class: &str) -> Vec<String> {
         .collect()
 }
 
-/// A figure inline, its ids prefixed so that the clip paths of several figures stay apart.
-fn figure(k: usize, name: &str, svg: &str) -> String {
-    let body = svg
-        .replace(" id=\"", &format!(" id=\"f{k}-"))
-        .replace("url(#", &format!("url(#f{k}-"));
+/// A figure inline, its ids prefixed so that the clip paths of several figures stay apart,
+/// written onto `out` in one pass over the SVG.
+fn figure(out: &mut String, k: usize, name: &str, svg: &str) {
+    let _ = writeln!(out, "<figure id=\"{}\">", esc(name));
+    prefix_ids(out, svg, &format!("f{k}-"));
     // the figure's title and what it shows, then its further panels' titles
     let titles = svg_texts(svg, "title");
     let caption: Vec<String> = titles
@@ -171,18 +171,49 @@ fn figure(k: usize, name: &str, svg: &str) -> String {
         .chain(titles.iter().skip(1))
         .cloned()
         .collect();
-    format!(
-        "<figure id=\"{n}\">\n{body}<figcaption>Figure {}: {} (<a href=\"{n}\">{n}</a>)</figcaption></figure>\n",
+    let _ = writeln!(
+        out,
+        "<figcaption>Figure {}: {} (<a href=\"{n}\">{n}</a>)</figcaption></figure>",
         k + 1,
         caption.join("; "),
         n = esc(name)
-    )
+    );
+}
+
+/// `svg` onto `out` with `prefix` after every ` id="` and `url(#`: the two patterns share no
+/// character, so neither an insertion nor an overlap makes or hides a match, and one pass gives
+/// what replacing one pattern after the other gives.
+fn prefix_ids(out: &mut String, svg: &str, prefix: &str) {
+    const PATTERNS: [&str; 2] = [" id=\"", "url(#"];
+    let next = |from: usize, p: &str| svg[from..].find(p).map_or(usize::MAX, |at| from + at);
+    let mut found = PATTERNS.map(|p| next(0, p));
+    let mut copied = 0;
+    loop {
+        let (which, &at) = found
+            .iter()
+            .enumerate()
+            .min_by_key(|&(_, at)| *at)
+            .expect("two patterns");
+        if at == usize::MAX {
+            break;
+        }
+        let end = at + PATTERNS[which].len();
+        out.push_str(&svg[copied..end]);
+        out.push_str(prefix);
+        copied = end;
+        found[which] = next(end, PATTERNS[which]);
+    }
+    out.push_str(&svg[copied..]);
 }
 
 /// The page, as bytes.
 pub fn page(p: &Page) -> Vec<u8> {
     let summary: toml::Table = p.summary_toml.parse().unwrap_or_default();
-    let mut s = format!(
+    // the page holds every figure and a few kB of tables: sized once, not grown by copies
+    let figure_bytes: usize = p.files.iter().map(|(_, bytes)| bytes.len()).sum();
+    let mut s = String::with_capacity(figure_bytes + 8 * p.summary_toml.len() + 16_384);
+    let _ = write!(
+        s,
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{h}</title><style>{STYLE}</style></head><body>\n<h1>{h}</h1>\n",
         h = esc(p.heading)
     );
@@ -251,7 +282,7 @@ pub fn page(p: &Page) -> Vec<u8> {
     if !figures.is_empty() {
         s.push_str("<h2>Figures</h2>\n");
         for (k, (name, bytes)) in figures.iter().enumerate() {
-            s.push_str(&figure(k, name, &String::from_utf8_lossy(bytes)));
+            figure(&mut s, k, name, &String::from_utf8_lossy(bytes));
         }
     }
     s.push_str("<h2>Files</h2>\n<ul>\n");
@@ -265,4 +296,31 @@ pub fn page(p: &Page) -> Vec<u8> {
     }
     s.push_str("</ul>\n</body></html>\n");
     s.into_bytes()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ids_are_prefixed_in_one_pass_as_by_two_replaces() {
+        let svg = r##"<svg id="a"><clipPath id="c0"><rect/></clipPath><g clip-path="url(#c0)"><path d="M0 0" id="p"/></g><use href="url(#p)"/></svg>"##;
+        let mut one = String::new();
+        prefix_ids(&mut one, svg, "f3-");
+        let two = svg
+            .replace(" id=\"", " id=\"f3-")
+            .replace("url(#", "url(#f3-");
+        assert_eq!(one, two);
+        assert!(one.contains(r#"<clipPath id="f3-c0">"#) && one.contains("url(#f3-c0)"));
+        // no pattern, and a pattern at the very end
+        for text in ["<svg/>", "", "a url(#", " id=\""] {
+            let mut out = String::new();
+            prefix_ids(&mut out, text, "f0-");
+            assert_eq!(
+                out,
+                text.replace(" id=\"", " id=\"f0-")
+                    .replace("url(#", "url(#f0-")
+            );
+        }
+    }
 }
