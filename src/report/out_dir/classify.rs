@@ -79,9 +79,29 @@ pub(super) fn parent_and_name(real: &Path) -> (PathBuf, String) {
 /// a concurrent run moved another directory into the place is taken again, so that no verdict
 /// mixes two directories.
 pub(super) fn classify(dir: &Path) -> Result<Existing, String> {
+    classify_by(dir, Look::Digests)
+}
+
+/// As [`classify`], with a report's listed files checked by their size only, not read: the
+/// look before a run writes its report, which only fails early; the look just before the swap
+/// ([`classify`]) reads and digests them, so a file changed meanwhile is still found.
+pub(super) fn classify_by_listing(dir: &Path) -> Result<Existing, String> {
+    classify_by(dir, Look::Sizes)
+}
+
+/// How a report's listed files are checked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Look {
+    /// Type, device and size.
+    Sizes,
+    /// Type, device, size and digest: as they were written.
+    Digests,
+}
+
+fn classify_by(dir: &Path, look: Look) -> Result<Existing, String> {
     for _ in 0..MAX_ATTEMPTS {
         let before = identity_at(dir);
-        let verdict = classify_once(dir);
+        let verdict = classify_once(dir, look);
         if identity_at(dir) == before {
             return verdict;
         }
@@ -99,7 +119,7 @@ fn identity_at(dir: &Path) -> Option<(u64, u64)> {
         .map(|meta| crate::input::identity(&meta))
 }
 
-fn classify_once(dir: &Path) -> Result<Existing, String> {
+fn classify_once(dir: &Path, look: Look) -> Result<Existing, String> {
     let meta = match fs::symlink_metadata(dir) {
         Ok(m) => m,
         Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Existing::Absent),
@@ -157,7 +177,7 @@ fn classify_once(dir: &Path) -> Result<Existing, String> {
              a finished hevsize report"
         ));
     }
-    foreign_or_changed(dir, &meta, &entries, &marker)?;
+    foreign_or_changed(dir, &meta, &entries, &marker, look)?;
     honours_write_bit(dir)?;
     Ok(Existing::Report)
 }
@@ -223,6 +243,7 @@ fn foreign_or_changed(
     meta: &fs::Metadata,
     entries: &[String],
     marker: &Marker,
+    look: Look,
 ) -> Result<(), String> {
     let dev = device(meta);
     let mut foreign = Vec::new();
@@ -232,7 +253,8 @@ fn foreign_or_changed(
         let path = dir.join(name);
         let kept = match marker.files.iter().find(|f| f.path == *name) {
             None => &mut foreign,
-            Some(file) if !unchanged(&path, file, dev) => &mut changed,
+            Some(file) if look == Look::Sizes && !listed_size(&path, file, dev) => &mut changed,
+            Some(file) if look == Look::Digests && !unchanged(&path, file, dev) => &mut changed,
             Some(_) if made_read_only(&path) => &mut read_only,
             Some(_) => continue,
         };

@@ -197,6 +197,13 @@ pub(super) fn unchanged(path: &Path, file: &Listed, dev: u64) -> bool {
         && digest_hex(&bytes) == file.digest
 }
 
+/// Whether the file at `path` is a regular file (not a link) of the listed size, on the device
+/// `dev` of its directory: [`unchanged`] without reading it.
+pub(super) fn listed_size(path: &Path, file: &Listed, dev: u64) -> bool {
+    fs::symlink_metadata(path)
+        .is_ok_and(|meta| meta.is_file() && device(&meta) == dev && meta.len() == file.size_bytes)
+}
+
 /// Opens a regular file for reading, never a FIFO or device (which could block or never end)
 /// and never through a symbolic link, even if one is put in its place after a look at it.
 pub(super) fn open_regular(path: &Path) -> io::Result<File> {

@@ -149,7 +149,7 @@ impl OutDir {
             message,
         };
         let real = real_target(target).map_err(err)?;
-        classify(&real).map_err(err)?;
+        classify_by_listing(&real).map_err(err)?;
         let (parent, name) = parent_and_name(&real);
         let mut notes = Vec::new();
         recover(&parent, &name, &real, &mut notes);

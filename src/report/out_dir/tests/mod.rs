@@ -182,10 +182,20 @@ fn a_report_holding_a_users_files_is_refused_and_kept_whole() {
             .contains("1 file changed since hevsize wrote it (a.txt)"),
         "{e}"
     );
-    // the same size, other bytes: the digest tells
+    // the same size, other bytes: the digest tells, at the look just before the swap (the
+    // look before writing checks sizes only, and reads nothing)
     fs::write(target.join("a.txt"), "firsT").unwrap();
-    assert!(OutDir::create(&target, PROVENANCE).is_err());
+    assert_eq!(classify_by_listing(&target), Ok(Existing::Report));
+    let mut out = OutDir::create(&target, PROVENANCE).unwrap();
+    out.write("a.txt", b"second").unwrap();
+    let e = out.commit().unwrap_err();
+    assert!(
+        e.message
+            .contains("1 file changed since hevsize wrote it (a.txt)"),
+        "{e}"
+    );
     assert_eq!(fs::read_to_string(target.join("a.txt")).unwrap(), "firsT");
+    assert_eq!(names(dir.path()), ["out"], "no staging directory is left");
     // put back as written, it is replaced
     fs::write(target.join("a.txt"), "first").unwrap();
     report(&target, "second");
