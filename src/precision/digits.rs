@@ -30,49 +30,70 @@ pub(super) fn scaled_digits(value: f64, decimals: usize) -> Option<u64> {
     Some(scaled.round() as u64)
 }
 
-/// A number's text, built on the stack: at most a sign, 20 digits, a point and 22 zeros.
+/// A number's text, built on the stack from its end: at most a sign, 20 digits, a point and 22
+/// zeros, in `bytes[start..]`.
 pub(super) struct Text {
     bytes: [u8; 48],
-    len: usize,
+    start: usize,
 }
+
+/// The two digits of every number below 100, for writing digits in pairs.
+const PAIRS: &[u8; 200] = b"0001020304050607080910111213141516171819\
+2021222324252627282930313233343536373839\
+4041424344454647484950515253545556575859\
+6061626364656667686970717273747576777879\
+8081828384858687888990919293949596979899";
 
 impl Text {
     /// `-`, if `negative`, then `m / 10^decimals` with exactly `decimals` decimals (none and no
     /// point for 0): `m = 5, decimals = 3` gives `0.005`.
     pub(super) fn new(negative: bool, m: u64, decimals: usize) -> Self {
-        let mut digits = [0u8; 20];
-        let mut start = digits.len();
-        let mut rest = m;
-        loop {
-            start -= 1;
-            digits[start] = b'0' + (rest % 10) as u8;
-            rest /= 10;
-            if rest == 0 {
-                break;
-            }
-        }
-        let digits = &digits[start..];
         let mut text = Self {
             bytes: [0; 48],
-            len: 0,
+            start: 48,
         };
+        // the decimals, zeros where `m` has fewer digits, then the point
+        let mut rest = m;
+        if decimals > 0 {
+            let mut left = decimals;
+            while left >= 2 {
+                text.pair(rest % 100);
+                rest /= 100;
+                left -= 2;
+            }
+            if left == 1 {
+                text.push(b'0' + (rest % 10) as u8);
+                rest /= 10;
+            }
+            text.push(b'.');
+        }
+        // the whole part, at least one digit
+        while rest >= 100 {
+            text.pair(rest % 100);
+            rest /= 100;
+        }
+        if rest >= 10 {
+            text.pair(rest);
+        } else {
+            text.push(b'0' + rest as u8);
+        }
         if negative {
             text.push(b'-');
         }
-        if decimals == 0 {
-            digits.iter().for_each(|&d| text.push(d));
-        } else if digits.len() <= decimals {
-            text.push(b'0');
-            text.push(b'.');
-            (digits.len()..decimals).for_each(|_| text.push(b'0'));
-            digits.iter().for_each(|&d| text.push(d));
-        } else {
-            let (whole, fraction) = digits.split_at(digits.len() - decimals);
-            whole.iter().for_each(|&d| text.push(d));
-            text.push(b'.');
-            fraction.iter().for_each(|&d| text.push(d));
-        }
         text
+    }
+
+    /// Writes `byte` before the text.
+    fn push(&mut self, byte: u8) {
+        self.start -= 1;
+        self.bytes[self.start] = byte;
+    }
+
+    /// Writes the two digits of `n` (below 100) before the text.
+    fn pair(&mut self, n: u64) {
+        let at = 2 * n as usize;
+        self.start -= 2;
+        self.bytes[self.start..self.start + 2].copy_from_slice(&PAIRS[at..at + 2]);
     }
 
     /// As [`Text::new`], with the trailing zeros of the decimals left out (and the point, when
@@ -85,13 +106,8 @@ impl Text {
         Self::new(negative, m, decimals)
     }
 
-    fn push(&mut self, byte: u8) {
-        self.bytes[self.len] = byte;
-        self.len += 1;
-    }
-
     pub(super) fn as_str(&self) -> &str {
-        std::str::from_utf8(&self.bytes[..self.len]).expect("ASCII digits")
+        std::str::from_utf8(&self.bytes[self.start..]).expect("ASCII digits")
     }
 }
 
@@ -134,6 +150,39 @@ mod tests {
         assert_eq!(Text::shortest(false, 1_250_000, 6).as_str(), "1.25");
         assert_eq!(Text::shortest(false, 3_000, 3).as_str(), "3");
         assert_eq!(Text::shortest(true, 628, 7).as_str(), "-0.0000628");
+    }
+
+    #[test]
+    fn the_digits_in_pairs_are_the_digits_one_by_one() {
+        // the text built from `m`'s decimal string by hand, for odd and even counts of digits
+        // and of decimals, fewer digits than decimals and more
+        let by_hand = |negative: bool, m: u64, decimals: usize| {
+            let digits = format!("{m:0>width$}", width = decimals + 1);
+            let (whole, fraction) = digits.split_at(digits.len() - decimals);
+            let sign = if negative { "-" } else { "" };
+            match decimals {
+                0 => format!("{sign}{whole}"),
+                _ => format!("{sign}{whole}.{fraction}"),
+            }
+        };
+        let mut m = 1u64;
+        let mut values = vec![0, 9, 10, 99, 100, 101, 999, u64::MAX];
+        while let Some(next) = m.checked_mul(7) {
+            values.extend([m, m + 3, m * 10 % 1_000_003]);
+            m = next;
+        }
+        for &m in &values {
+            for decimals in 0..=22 {
+                for negative in [false, true] {
+                    let text = Text::new(negative, m, decimals);
+                    assert_eq!(
+                        text.as_str(),
+                        by_hand(negative, m, decimals),
+                        "{m} {decimals}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -111,12 +111,13 @@ impl Chart {
 
     /// The finite points in plot pixels, as an SVG `points` list.
     fn pixels(&self, points: &[(f64, f64)]) -> String {
-        let d: Vec<String> = points
-            .iter()
-            .filter(|p| p.0.is_finite() && p.1.is_finite())
-            .map(|&(x, y)| format!("{},{}", px2(self.px(x)), px2(self.py(y))))
-            .collect();
-        d.join(" ")
+        let mut d = String::with_capacity(16 * points.len());
+        let finite = points.iter().filter(|p| p.0.is_finite() && p.1.is_finite());
+        for (k, &(x, y)) in finite.enumerate() {
+            let gap = if k == 0 { "" } else { " " };
+            let _ = write!(d, "{gap}{},{}", px2(self.px(x)), px2(self.py(y)));
+        }
+        d
     }
 
     /// A polyline through the points (no legend entry when `label` is empty).
