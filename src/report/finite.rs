@@ -12,6 +12,12 @@ pub struct NonFinite {
     pub value: String,
 }
 
+/// Whether every writer of `file` checks its numbers where it formats them, so that its text
+/// need not be scanned: the traces ([`super::trace::TRACE_FILES`]).
+pub fn checked_where_formatted(file: &str) -> bool {
+    super::trace::TRACE_FILES.contains(&file)
+}
+
 /// The first non-finite number in a report file, by its extension (`.toml`, `.csv`, `.svg`;
 /// other files are not looked into).
 pub fn first_non_finite(file: &str, contents: &[u8]) -> Option<NonFinite> {
@@ -35,9 +41,10 @@ pub fn first_non_finite(file: &str, contents: &[u8]) -> Option<NonFinite> {
 }
 
 /// Whether the bytes may hold a number that is not finite: `nan` or `inf` in any case, or an
-/// exponent of three digits or more (`1e309` parses as infinity). Every text that parses to a
-/// non-finite f64 has one of these, so a file without any is finite without being parsed (most
-/// report files, and a large figure in a fraction of the parse's time).
+/// exponent of three digits or more after a mantissa's digit or point (`1e309` parses as
+/// infinity; a colour `#e377c2` has no mantissa). Every text that parses to a non-finite f64
+/// has one of these, so a file without any is finite without being parsed (most report files,
+/// and a large figure in a fraction of the parse's time).
 fn may_hold_non_finite(contents: &[u8]) -> bool {
     contents.iter().enumerate().any(|(k, &b)| {
         let starts = |word: &[u8]| {
@@ -47,7 +54,7 @@ fn may_hold_non_finite(contents: &[u8]) -> bool {
         };
         match b | 0x20 {
             b'n' | b'i' => starts(b"nan") || starts(b"inf"),
-            b'e' => {
+            b'e' if k > 0 && (contents[k - 1].is_ascii_digit() || contents[k - 1] == b'.') => {
                 let rest = &contents[k + 1..];
                 let digits = rest
                     .strip_prefix(b"+")
@@ -153,6 +160,11 @@ mod tests {
     #[test]
     fn only_texts_with_nan_or_inf_are_looked_into() {
         assert!(!may_hold_non_finite(b"time_s,soc\n1,0.5\n2,1e30\n"));
+        // an exponent's letter without a mantissa before it is no number: a colour
+        assert!(!may_hold_non_finite(
+            br##"<line stroke="#e377c2" x1="1e2"/>"##
+        ));
+        assert!(may_hold_non_finite(br##"<line stroke="#1e377c"/>"##));
         assert!(may_hold_non_finite(b"x_kw\n1e309\n"));
         for word in ["nan", "NaN", "-inf", "+Infinity", "INF", "x,iNf"] {
             assert!(may_hold_non_finite(word.as_bytes()), "{word}");
@@ -169,6 +181,8 @@ mod tests {
             "-Infinity",
             "1e309",
             "-2E+400",
+            ".5e400",
+            "7.E+999",
         ] {
             assert!(!token.parse::<f64>().unwrap().is_finite());
             assert!(may_hold_non_finite(token.as_bytes()), "{token}");

@@ -5,7 +5,7 @@ use super::maps::{bsfc_map, em_map, em_points, engine_points};
 use super::plot::{Chart, PALETTE};
 use super::render::{Render, render_all};
 use super::summary::{PhaseSummary, SpanSummary};
-use super::trace::trace_csv;
+use super::trace::{TRACE_FILES, trace_csv};
 use crate::cycle::Cycle;
 use crate::powertrain::motor::Motor;
 use crate::sim::StepRecord;
@@ -22,7 +22,7 @@ pub fn files(sim: &Simulation, cycle: &Cycle, vehicle: &Vehicle) -> Vec<(&'stati
     let how = how.as_str();
     let mut files: Vec<Render> = vec![
         (
-            "trace.csv",
+            TRACE_FILES[0],
             Box::new(|| trace_csv(cycle, [records.as_slice()])),
         ),
         (

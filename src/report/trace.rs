@@ -28,6 +28,12 @@ pub const TRACE_COLUMNS: [&str; 17] = [
     "distance_km",
 ];
 
+/// The report files that hold a trace: `simulate`'s, `power`'s charge-sustaining run and
+/// `capacity`'s CD+CS test. Each is written by [`trace_csv`] alone, which checks every number
+/// where it formats it (a non-finite one is an empty field), so their text is not scanned for
+/// one again ([`super::finite::checked_where_formatted`]).
+pub const TRACE_FILES: [&str; 3] = ["trace.csv", "cs_trace.csv", "cd_cs_trace.csv"];
+
 /// Writes records as CSV. `cycle_index` numbers consecutive cycles (1 for a single run);
 /// `distance_km` is cumulative from `start_km`.
 pub fn write_trace<'a>(
@@ -109,6 +115,85 @@ pub fn trace_csv<'a>(cycle: &Cycle, runs: impl IntoIterator<Item = &'a [StepReco
 mod tests {
     use super::*;
     use crate::ems::Mode;
+
+    #[test]
+    fn a_non_finite_number_is_never_written() {
+        // every float of a record NaN or infinite: each is an empty field, so the text holds no
+        // number that the scan of a report file would refuse
+        let cycle = Cycle::parse_csv("two", "time_s,speed_kmh\n0,0\n1,36\n").unwrap();
+        let record = StepRecord {
+            time_s: 1.0,
+            speed_m_s: 10.0,
+            phase: 0,
+            gear: 1,
+            mode: Mode::Assist,
+            engine_speed_rad_s: f64::NAN,
+            engine_torque_nm: f64::INFINITY,
+            em_speed_rad_s: f64::NEG_INFINITY,
+            em_torque_nm: f64::NAN,
+            brake_torque_nm: -f64::NAN,
+            fuel_rate_g_s: f64::INFINITY,
+            battery_current_a: f64::NAN,
+            battery_voltage_v: f64::NAN,
+            soc: f64::NAN,
+            s: f64::NAN,
+        };
+        let bytes = trace_csv(&cycle, [[record].as_slice()]);
+        assert_eq!(
+            super::super::finite::first_non_finite("t.csv", &bytes),
+            None
+        );
+        let text = String::from_utf8(bytes).unwrap();
+        let row: Vec<&str> = text.lines().nth(1).unwrap().split(',').collect();
+        let empty: Vec<&str> = TRACE_COLUMNS
+            .iter()
+            .zip(&row)
+            .filter(|(_, v)| v.is_empty())
+            .map(|(c, _)| *c)
+            .collect();
+        assert_eq!(empty, &TRACE_COLUMNS[6..16]);
+    }
+
+    #[test]
+    fn the_trace_files_are_written_by_trace_csv_alone() {
+        // a trace file's name is spelled only here: every other writer takes it from
+        // TRACE_FILES, beside trace_csv (test code, which writes files of its own, aside)
+        fn sources(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+            for entry in std::fs::read_dir(dir).unwrap() {
+                let path = entry.unwrap().path();
+                if path.is_dir() && !path.ends_with("tests") {
+                    sources(&path, out);
+                } else if path.extension().is_some_and(|e| e == "rs") {
+                    out.push(path);
+                }
+            }
+        }
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+        let mut files = Vec::new();
+        sources(&root, &mut files);
+        assert!(files.len() > 50, "{} source files", files.len());
+        let here = root.join("report/trace.rs");
+        for file in files.iter().filter(|f| **f != here) {
+            let text = std::fs::read_to_string(file).unwrap();
+            let code = text.split("#[cfg(test)]").next().unwrap();
+            for name in TRACE_FILES {
+                let spelled = format!("\"{name}\"");
+                assert!(
+                    !code.contains(&spelled),
+                    "{} spells {spelled}",
+                    file.display()
+                );
+            }
+            if code.contains("TRACE_FILES[") {
+                assert!(code.contains("trace_csv("), "{}", file.display());
+            }
+        }
+        let uses = files
+            .iter()
+            .filter(|f| **f != here && std::fs::read_to_string(f).unwrap().contains("TRACE_FILES["))
+            .count();
+        assert_eq!(uses, 3, "simulate, power and capacity write a trace");
+    }
 
     #[test]
     fn every_value_is_under_its_column() {

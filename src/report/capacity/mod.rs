@@ -11,7 +11,7 @@ use super::csv::csv_of;
 use super::maps::{em_map, em_points};
 use super::plot::{Chart, PALETTE, stack};
 use super::render::{Render, render_all};
-use super::trace::trace_csv;
+use super::trace::{TRACE_FILES, trace_csv};
 use crate::cycle::Cycle;
 use crate::powertrain::RPM_TO_RAD_S;
 use crate::powertrain::motor::Motor;
@@ -25,7 +25,7 @@ pub fn files(report: &CapacityReport, cycle: &Cycle, shows: &str) -> Vec<(&'stat
     let mut files: Vec<Render> = vec![
         ("sweep.csv", Box::new(|| csv_of(&report.sweep))),
         (
-            "cd_cs_trace.csv",
+            TRACE_FILES[2],
             Box::new(|| trace_csv(cycle, test.cycles.iter().map(|r| r.records.as_slice()))),
         ),
         ("phases.csv", Box::new(|| csv_of(&test.phases))),

@@ -181,12 +181,15 @@ impl OutDir {
         }
     }
 
-    /// Writes one file of the report, refusing one that holds a NaN or an infinity. The file is
-    /// listed in the marker first.
+    /// Writes one file of the report, refusing one that holds a NaN or an infinity (its text
+    /// scanned, unless its writer checked each number as it formatted it). The file is listed in
+    /// the marker first.
     pub fn write(&mut self, name: &str, contents: &[u8]) -> Result<(), WriteError> {
         debug_assert_ne!(name, MARKER, "the marker is written by create");
         debug_assert!(!name.contains('/'), "a report is one directory of files");
-        if let Some(bad) = super::finite::first_non_finite(name, contents) {
+        if !super::finite::checked_where_formatted(name)
+            && let Some(bad) = super::finite::first_non_finite(name, contents)
+        {
             return Err(bad.into());
         }
         let listed = match self.marker.as_mut() {

@@ -8,7 +8,7 @@ use tables::{braking_points_csv, distribution_csv, recovery_map_csv, validation_
 use super::maps::{bsfc_map, em_map, em_points, engine_points};
 use super::plot::{Chart, PALETTE, contour, stack};
 use super::render::render_all;
-use super::trace::trace_csv;
+use super::trace::{TRACE_FILES, trace_csv};
 use crate::cycle::Cycle;
 use crate::powertrain::RPM_TO_RAD_S;
 use crate::sizing::power::validation::ValidationOutcome;
@@ -39,7 +39,7 @@ pub fn files(report: &PowerReport, cycle: &Cycle, shows: &str) -> Vec<(&'static 
             Box::new(move || validation_csv(validation)),
         ),
         (
-            "cs_trace.csv",
+            TRACE_FILES[1],
             Box::new(move || trace_csv(cycle, [records.as_slice()])),
         ),
         (
