@@ -7,7 +7,7 @@
 //! marker names every file hevsize wrote into it, with what they hold.
 
 use super::*;
-use crate::digest::digest_hex;
+use crate::digest::{digest_hex, digest_hex_of_reader};
 
 /// The version of the marker's layout: 2 lists the files; 1 (before) did not.
 const MARKER_FORMAT: i64 = 2;
@@ -187,14 +187,13 @@ pub(super) fn unchanged(path: &Path, file: &Listed, dev: u64) -> bool {
     let Ok(meta) = fs::symlink_metadata(path) else {
         return false;
     };
-    let mut bytes = Vec::new();
+    // read through a small buffer, never the whole file in memory
     meta.is_file()
         && device(&meta) == dev
         && meta.len() == file.size_bytes
         && open_regular(path)
-            .and_then(|f| f.take(file.size_bytes + 1).read_to_end(&mut bytes))
-            .is_ok()
-        && digest_hex(&bytes) == file.digest
+            .and_then(|f| digest_hex_of_reader(f.take(file.size_bytes + 1)))
+            .is_ok_and(|(read, digest)| read == file.size_bytes && digest == file.digest)
 }
 
 /// Whether the file at `path` is a regular file (not a link) of the listed size, on the device
