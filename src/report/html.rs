@@ -282,7 +282,10 @@ pub fn page(p: &Page) -> Vec<u8> {
     if !figures.is_empty() {
         s.push_str("<h2>Figures</h2>\n");
         for (k, (name, bytes)) in figures.iter().enumerate() {
-            figure(&mut s, k, name, &String::from_utf8_lossy(bytes));
+            // an SVG hevsize drew is UTF-8: checked on the fast path, mended only if not
+            let svg = std::str::from_utf8(bytes)
+                .map_or_else(|_| String::from_utf8_lossy(bytes), Into::into);
+            figure(&mut s, k, name, &svg);
         }
     }
     s.push_str("<h2>Files</h2>\n<ul>\n");

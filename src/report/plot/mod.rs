@@ -204,6 +204,8 @@ impl Chart {
                 self.pixels(outline)
             );
         }
+        // about 90 bytes a cell
+        self.body.reserve(96 * cells.len());
         for &(x0, x1, y0, y1, v) in cells.iter().filter(|c| c.4.is_finite()) {
             // a hair of overlap so that neighbouring cells leave no seam
             let _ = writeln!(
@@ -301,7 +303,7 @@ impl Chart {
 
     /// The chart's elements with its top at `top`, with `id` naming its clip path.
     fn render_at(&self, top: f64, id: usize) -> String {
-        let mut s = String::new();
+        let mut s = String::with_capacity(self.rendered_len());
         s.push_str(&title_text(LEFT + PLOT_W / 2.0, top + 20.0, &self.title));
         let top = top + title_extra_h(&self.title);
         let layout = self.legend_layout();
@@ -406,6 +408,12 @@ impl Chart {
         s
     }
 
+    /// About the length of [`Chart::render_at`]'s text: its elements and, at most, its frame,
+    /// ticks, legend and colour bar, so that the text is allocated once.
+    fn rendered_len(&self) -> usize {
+        self.body.len() + self.overlay.len() + 8192 + 256 * self.legend.len()
+    }
+
     /// The finished SVG document.
     pub fn render(&self) -> String {
         stack(std::slice::from_ref(self))
@@ -423,6 +431,7 @@ pub fn stack(charts: &[Chart]) -> String {
     let w = charts.iter().map(Chart::width).fold(0.0, f64::max);
     let h: f64 = charts.iter().map(Chart::height).sum();
     let mut s = svg_open(w, h);
+    s.reserve(charts.iter().map(Chart::rendered_len).sum::<usize>() + 8);
     let mut top = 0.0;
     for (id, c) in charts.iter().enumerate() {
         s.push_str(&c.render_at(top, id));
