@@ -105,7 +105,13 @@ pub fn run(
     };
     let infeasible = |e: DpError| DpRunError::Infeasible(e.to_string());
     let dp = Dp::new(vehicle, demand);
-    let solution = dp.solve(soc, settings(soc)).map_err(infeasible)?;
+    // The DP beside its reference, the tuned charge-sustaining ECMS from the same SoC (as
+    // `power` validates): independent runs, on two threads.
+    let (solved, tuned) = rayon::join(
+        || dp.solve(soc, settings(soc)),
+        || charge_sustaining_run(vehicle, cycle, demand, soc, true),
+    );
+    let solution = solved.map_err(infeasible)?;
     let replay = ReplayManager {
         splits: &solution.splits,
     };
@@ -121,28 +127,26 @@ pub fn run(
         )));
     }
     let fuel_g = run.totals.fuel_g;
-    // The reference: the tuned charge-sustaining ECMS from the same SoC, as `power` validates.
-    let (ecms, ecms_error, ecms_run) =
-        match charge_sustaining_run(vehicle, cycle, demand, soc, true) {
-            Ok(t) => {
-                let ecms_run = t.run;
-                let fuel = &vehicle.engine.fuel;
-                let policy = sustaining_policy(&vehicle.drive.ecms, soc, t.s);
-                let reference = EcmsReference {
-                    s_policy: policy.name(),
-                    s: t.s,
-                    s_tuner_evaluations: t.evaluations,
-                    fuel_g: ecms_run.totals.fuel_g,
-                    fuel_l_100km: fuel
-                        .l_per_100km(ecms_run.totals.fuel_g, ecms_run.totals.distance_m / 1e3),
-                    soc_final: ecms_run.soc_end,
-                    charge_sustaining: CsCheck::of_run(&ecms_run, demand, cycle),
-                };
-                (Some(reference), None, Some(ecms_run))
-            }
-            Err(TuneError::Miss(m)) => return Err(m.into()),
-            Err(e) => (None, Some(e.to_string()), None),
-        };
+    let (ecms, ecms_error, ecms_run) = match tuned {
+        Ok(t) => {
+            let ecms_run = t.run;
+            let fuel = &vehicle.engine.fuel;
+            let policy = sustaining_policy(&vehicle.drive.ecms, soc, t.s);
+            let reference = EcmsReference {
+                s_policy: policy.name(),
+                s: t.s,
+                s_tuner_evaluations: t.evaluations,
+                fuel_g: ecms_run.totals.fuel_g,
+                fuel_l_100km: fuel
+                    .l_per_100km(ecms_run.totals.fuel_g, ecms_run.totals.distance_m / 1e3),
+                soc_final: ecms_run.soc_end,
+                charge_sustaining: CsCheck::of_run(&ecms_run, demand, cycle),
+            };
+            (Some(reference), None, Some(ecms_run))
+        }
+        Err(TuneError::Miss(m)) => return Err(m.into()),
+        Err(e) => (None, Some(e.to_string()), None),
+    };
     // The gap at equal footing: where the ECMS ends below the start SoC (within the balance
     // allowance), against the DP allowed to end as low.
     let fuel_at_ecms_end_g = match &ecms {

@@ -12,6 +12,10 @@ use super::tube::Tube;
 use super::{DpError, PENALTY_EFFICIENCY, Problem, Solution};
 use crate::powertrain::battery::AtOcv;
 
+/// The fewest nodes of a step that a thread takes on (a step's tube of a few dozen nodes takes
+/// microseconds, less than handing half of it to another thread costs).
+const MIN_NODES_PER_TASK: usize = 256;
+
 /// Step `k`'s cost-to-go `j` on its window of the grid.
 fn window<'a>(grid: &'a Grid, tube: &Tube, k: usize, j: &'a [f64]) -> Window<'a> {
     Window::new(grid, j, tube.window(k).0, tube.width(k))
@@ -68,25 +72,29 @@ pub(super) fn solve_on(problem: &Problem, grid: Grid, tube: &Tube) -> Result<Sol
             let (first, width) = (tube.window(k).0, tube.width(k));
             let next = later.first().map(|j| window(&grid, tube, k + 1, j));
             let stage = &stages[k];
-            now[k].par_iter_mut().enumerate().for_each(|(node, j)| {
-                let (state, i) = (node / width, first + node % width);
-                let table = stage.table(states, k, state);
-                let at = (grid.soc(i), &packs[i]);
-                let found = match (&next, stage.columns) {
-                    (Some(next), Some(columns)) => {
-                        let node = Node {
-                            soc: at.0,
-                            pack: at.1,
-                            duration_s: stage.duration_s,
-                            bounds: stage.bounds,
-                        };
-                        columns.cheapest(node, next)
-                    }
-                    (Some(next), None) => stage.best(table, states, state, at, next),
-                    (None, _) => stage.best(table, states, state, at, &terminal),
-                };
-                *j = found.map_or(f64::INFINITY, |(cost, _)| cost);
-            });
+            now[k]
+                .par_iter_mut()
+                .with_min_len(MIN_NODES_PER_TASK)
+                .enumerate()
+                .for_each(|(node, j)| {
+                    let (state, i) = (node / width, first + node % width);
+                    let table = stage.table(states, k, state);
+                    let at = (grid.soc(i), &packs[i]);
+                    let found = match (&next, stage.columns) {
+                        (Some(next), Some(columns)) => {
+                            let node = Node {
+                                soc: at.0,
+                                pack: at.1,
+                                duration_s: stage.duration_s,
+                                bounds: stage.bounds,
+                            };
+                            columns.cheapest(node, next)
+                        }
+                        (Some(next), None) => stage.best(table, states, state, at, next),
+                        (None, _) => stage.best(table, states, state, at, &terminal),
+                    };
+                    *j = found.map_or(f64::INFINITY, |(cost, _)| cost);
+                });
         }
     });
 
