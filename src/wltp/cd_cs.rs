@@ -198,8 +198,8 @@ pub fn run_cd_cs_test(
 /// number drives them once, as it is.
 ///
 /// With `keep_trace` the cycles 1..=n+1 keep their per-step traces (for a report); without, only
-/// their totals, and the tuner's passes never keep one, so memory does not grow with the number
-/// of passes or of cycles.
+/// their totals, and the tuner's passes never keep one; either way memory does not grow with
+/// the number of passes.
 pub fn run_cd_cs_test_with<M: Depleting>(
     vehicle: &Vehicle,
     cycle: &Cycle,
@@ -266,13 +266,15 @@ pub fn run_cd_cs_test_with<M: Depleting>(
             peaks_a: [transition_peak_a, confirmation_peak_a],
         })
     };
-    // Tuned on the confirmation cycle's balance (the one charge-sustaining procedure). Each
-    // pass's transition cycle and peaks are kept aside, so that the tuned pass, the tuned
-    // manager's pair, is not driven again.
+    // Tuned on the confirmation cycle's balance (the one charge-sustaining procedure). Without
+    // traces, each pass's transition cycle (its totals) and peaks are kept aside, so that the
+    // tuned pass, the tuned manager's pair, is not driven again; with traces the pair is driven
+    // again, so that memory does not grow with the passes.
     let mut passes = Vec::new();
     let tuned = sustain(&sustaining, balance_fraction(cycle), |m| {
         pair(m).map(|p| {
-            passes.push((run_key(&p.confirmation), p.transition, p.peaks_a));
+            let kept = (!keep_trace).then_some((p.transition, p.peaks_a));
+            passes.push((run_key(&p.confirmation), kept));
             p.confirmation
         })
     })
@@ -284,12 +286,13 @@ pub fn run_cd_cs_test_with<M: Depleting>(
     let key = run_key(&tuned.run);
     let mut same = passes.into_iter().filter(|(k, ..)| *k == key);
     let tuned_pair = match (same.next(), same.next()) {
-        (Some((_, transition, peaks_a)), None) => Pair {
+        (Some((_, Some((transition, peaks_a)))), None) => Pair {
             transition,
             confirmation: tuned.run,
             peaks_a,
         },
-        // two passes alike in every total cannot be told apart: the tuned manager drives again
+        // with traces, or two passes alike in every total (they cannot be told apart): the
+        // tuned manager drives again
         _ => pair(tuned.manager)?,
     };
     cycles.push(tuned_pair.transition);
