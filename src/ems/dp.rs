@@ -24,14 +24,22 @@
 //!   spacings of the trajectory of a pass on a quarter of its points ([`tube`]): a rough pass
 //!   (a sixteenth of the points) guides the coarse one on the same band, and on the fine band
 //!   the coarse trajectory guides a medium pass (a quarter of the points), which guides the
-//!   fine one. A tube is no assumption either: it is doubled until the trajectory stays a
-//!   quarter of its half-width clear of every tube edge that is not the band's (or where it
-//!   finds no policy), and the policy is then the band's to the bit (a unit test checks it on
-//!   the shipped vehicles and a P3 layout). Measured on the MHEV's WLTC: 8.7 million
-//!   candidate evaluations for both solves of `simulate --ems dp`, against 61 million on the
-//!   whole bands. Another target from the same start ([`Dp::solve_near`], the ECMS's end SoC)
-//!   needs no coarse pass: the fine grid goes on the first solve's band, in a tube of sixteen
-//!   fine spacings about its trajectory, both widened by the same rules.
+//!   fine one: the grid refined only where the optimum goes. A tube is doubled where the
+//!   trajectory comes within a quarter of its half-width of a tube edge that is not the
+//!   band's, or where it finds no policy. That check sees only the trajectory: beyond a
+//!   window the cost-to-go is extrapolated from its end cell, and where a node's best
+//!   candidate lands there, the error can reach the trajectory's choices while the trajectory
+//!   keeps clear of the edges. So the tubes are an approximation of the band's DP, like the
+//!   grid itself: on the WLTC the fine policy is the whole band's to the bit for the shipped
+//!   MHEV and PHEV in P2 and P3 (a unit test holds it there), and its fuel differs by
+//!   -0.0007 % to +0.025 % in P0 and P4 (6 of 16 vehicle and layout runs); a review's stress
+//!   test (other start SoCs, US06, UDDS, 51 to 401 points, engine starts) found 23 of 180
+//!   solves changed, by up to 0.022 %: below the grid's own error (201 points are within
+//!   0.08 % of 801). Measured on the MHEV's WLTC: 8.7 million candidate evaluations for both
+//!   solves of `simulate --ems dp`, against 61 million on the whole bands. Another target from
+//!   the same start ([`Dp::solve_near`], the ECMS's end SoC) needs no coarse pass: the fine
+//!   grid goes on the first solve's band, in a tube of sixteen fine spacings about its
+//!   trajectory, both widened by the same rules.
 //! - Stage cost: the fuel of the step. The battery current of eq. 7 depends on the SoC through
 //!   the open-circuit voltage of eq. 6: it is computed exactly at every grid point (the fuel
 //!   and terminal power of each candidate are tabled once per step, the square root of eq. 7
@@ -311,9 +319,10 @@ impl<'a> Dp<'a> {
 
     /// The least-fuel policy from `start_soc` to another target than `near`'s, found near
     /// `near` (a solution of the same demand from the same start): the full grid on `near`'s
-    /// band in a tube about `near`'s trajectory, each widened where the new optimum reaches
-    /// its edge, so the policy is the same as [`Dp::solve`]'s wherever neither constrains
-    /// that; no coarse pass.
+    /// band (one spacing wider either side, a node on the new target), in a tube about
+    /// `near`'s trajectory, each widened where the new optimum reaches its edge; no coarse
+    /// pass. Another grid than [`Dp::solve`]'s for that target would have: the same optimum
+    /// to the grid's resolution (within 1e-4 on the MHEV's WLTC), not to the bit.
     pub fn solve_near(
         &self,
         start_soc: f64,

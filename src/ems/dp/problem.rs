@@ -53,7 +53,8 @@ impl Problem<'_> {
             let grid = Grid::through(lo, hi, self.target, points);
             let mut solution = loop {
                 let tube = match guide {
-                    Some((trajectory, _)) => Tube::around(&grid, trajectory, tube_half),
+                    // one window a step (the end SoC's is the terminal penalty's, exact)
+                    Some((trajectory, _)) => Tube::around(&grid, &trajectory[..steps], tube_half),
                     None => Tube::whole(&grid, steps),
                 };
                 // A tube binds where the trajectory comes near its edge, or where no policy is

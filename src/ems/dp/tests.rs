@@ -20,7 +20,7 @@ fn settings(end_soc_min: f64) -> DpSettings {
 }
 
 #[test]
-fn the_tube_changes_no_decision_of_the_whole_band() {
+fn on_the_shipped_p2_and_p3_runs_the_tubes_change_no_decision_of_the_whole_band() {
     // the mild hybrid from its spec SoC, the plug-in from its sustaining level; the mild
     // hybrid's EM in P3 too, where the rough pass finds no policy (its cells are too wide)
     let p3 = vehicle("p2_mhev").with_layout(LayoutKind::P3).unwrap();
@@ -50,6 +50,29 @@ fn the_tube_changes_no_decision_of_the_whole_band() {
         );
         assert_eq!(banded.tube_half_width, band_width);
     }
+}
+
+#[test]
+fn where_the_tubes_move_the_policy_its_fuel_stays_within_the_grids_resolution() {
+    // the plug-in with its EM in P4 from its spec SoC (simulate's start): the tubes move the
+    // policy (see the module docs), its fuel within 0.05 % of the whole band's (measured
+    // +0.025 %, 1811.126 against 1810.676 g)
+    let v = vehicle("p2_phev").with_layout(LayoutKind::P4).unwrap();
+    let soc = v.drive.soc_initial;
+    let demand = Demand::new(&v, &Cycle::wltc_class3b(), v.drive.battery.mass_kg());
+    let dp = Dp::new(&v, &demand);
+    let tubed = dp.solve_with(soc, settings(soc), true).unwrap();
+    let banded = dp.solve_with(soc, settings(soc), false).unwrap();
+    let difference = tubed.fuel_g / banded.fuel_g - 1.0;
+    assert!(
+        difference.abs() < 5e-4,
+        "{} against {}",
+        tubed.fuel_g,
+        banded.fuel_g
+    );
+    assert!(difference > 0.0, "the tube moved nothing here: {difference}");
+    // both end where the top of the window lets them (0.94998 from 0.95)
+    assert!((tubed.end_soc - banded.end_soc).abs() < 1e-5, "{tubed:?}");
 }
 
 #[test]

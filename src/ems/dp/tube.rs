@@ -1,8 +1,8 @@
-//! The fine pass's tube: per step, the points of the SoC grid within a half-width of a guide
-//! trajectory (the coarse pass's optimum), so that the fine grid's points are spent only where
-//! the optimum can go. The tube is no assumption: where the fine optimum comes within a
-//! margin of a tube edge that is not the grid's own, the tube is widened and the pass solved
-//! again (`dp::solve`), so the policy returned is one the tube does not constrain.
+//! A pass's tube: per step, the points of the SoC grid within a half-width of a guide
+//! trajectory (a coarser pass's optimum), so that the grid's points are spent only where the
+//! optimum can go. Where the optimum comes within a margin of a tube edge that is not the
+//! grid's own, the tube is widened and the pass solved again (`dp::solve`, whose docs say
+//! what this check does not see).
 
 use super::grid::Grid;
 
