@@ -361,13 +361,7 @@ impl<'a> Dp<'a> {
             return Err(DpError::Table { states, bytes });
         }
         Ok(Problem {
-            vehicle: self.vehicle,
-            demand: self.demand,
-            tables: &self.tables,
-            running: &self.running,
-            held: &self.held,
-            columns: &self.columns,
-            states: &self.states,
+            dp: self,
             start_soc,
             target,
         })

@@ -9,7 +9,7 @@ use super::engine_states::EngineStates;
 use super::grid::Grid;
 use super::stage::Stage;
 use super::tube::Tube;
-use super::{DpError, PENALTY_EFFICIENCY, Problem, Solution};
+use super::{Dp, DpError, PENALTY_EFFICIENCY, Problem, Solution};
 use crate::powertrain::battery::AtOcv;
 
 /// The fewest nodes of a step that a thread takes on (a step's tube of a few dozen nodes takes
@@ -24,16 +24,19 @@ fn window<'a>(grid: &'a Grid, tube: &Tube, k: usize, j: &'a [f64]) -> Window<'a>
 /// The DP on one grid, each step's nodes those of `tube`.
 pub(super) fn solve_on(problem: &Problem, grid: Grid, tube: &Tube) -> Result<Solution, DpError> {
     let Problem {
-        vehicle,
-        demand,
-        tables,
-        running,
-        held,
-        columns,
-        states,
+        dp,
         start_soc,
         target,
     } = *problem;
+    let Dp {
+        vehicle,
+        demand,
+        ref tables,
+        ref running,
+        ref held,
+        ref columns,
+        ref states,
+    } = *dp;
     let battery = &vehicle.drive.battery;
     let packs: Vec<AtOcv> = (0..grid.points)
         .map(|i| battery.at_ocv(battery.open_circuit_voltage_v(grid.soc(i))))

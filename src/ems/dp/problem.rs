@@ -2,25 +2,14 @@
 //! trajectory stays clear of its edges, each grid in a tube grown until the trajectory stays
 //! clear of its edges.
 
-use super::candidates::StepCandidates;
-use super::columns::Columns;
-use super::engine_states::EngineStates;
 use super::grid::Grid;
 use super::pass::solve_on;
 use super::tube::Tube;
-use super::{DpError, Solution, TUBE_MARGIN};
-use crate::demand::Demand;
-use crate::vehicle::Vehicle;
+use super::{Dp, DpError, Solution, TUBE_MARGIN};
 
-/// One DP problem, solved on several grids.
+/// One DP problem, solved on several grids: the demand's tables, a start and a target SoC.
 pub(super) struct Problem<'a> {
-    pub(super) vehicle: &'a Vehicle,
-    pub(super) demand: &'a Demand,
-    pub(super) tables: &'a [StepCandidates],
-    pub(super) running: &'a [StepCandidates],
-    pub(super) held: &'a [StepCandidates],
-    pub(super) columns: &'a [Columns],
-    pub(super) states: &'a EngineStates,
+    pub(super) dp: &'a Dp<'a>,
     pub(super) start_soc: f64,
     pub(super) target: f64,
 }
@@ -40,8 +29,8 @@ impl Problem<'_> {
         points: usize,
         guide: Option<(&[f64], f64)>,
     ) -> Result<Solution, DpError> {
-        let battery = &self.vehicle.drive.battery;
-        let steps = self.demand.steps.len();
+        let battery = &self.dp.vehicle.drive.battery;
+        let steps = self.dp.demand.steps.len();
         let mut widenings = 0;
         let mut tube_widenings = 0;
         let mut tube_half = guide.map_or(0.0, |(_, half)| half);

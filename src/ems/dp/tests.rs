@@ -70,7 +70,10 @@ fn where_the_tubes_move_the_policy_its_fuel_stays_within_the_grids_resolution() 
         tubed.fuel_g,
         banded.fuel_g
     );
-    assert!(difference > 0.0, "the tube moved nothing here: {difference}");
+    assert!(
+        difference > 0.0,
+        "the tube moved nothing here: {difference}"
+    );
     // both end where the top of the window lets them (0.94998 from 0.95)
     assert!((tubed.end_soc - banded.end_soc).abs() < 1e-5, "{tubed:?}");
 }
