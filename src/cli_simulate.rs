@@ -51,6 +51,11 @@ pub struct SimulateArgs {
     // The help names the limits by the constants the check uses (`soc_points_help`).
     #[arg(long, value_name = "N", allow_hyphen_values = true, help = soc_points_help())]
     pub soc_points: Option<usize>,
+    /// The DP on its whole SoC bands, without the tubes about a coarser pass's trajectory:
+    /// exact to its grid (the tubes stay within about 0.03 % of it), about five times the time
+    /// (--ems dp only).
+    #[arg(long)]
+    pub dp_whole_band: bool,
 }
 
 /// The help of `--soc-points`, with the limits that `SimulateParams::check` applies.

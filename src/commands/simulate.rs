@@ -55,6 +55,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
         soc_init: args.soc_init,
         allow_misses: args.allow_misses,
         soc_points: args.soc_points,
+        dp_whole_band: args.dp_whole_band,
     };
     params.check(vehicle, cycle)?;
     let simulation = run_simulation(vehicle, cycle, &params)?;

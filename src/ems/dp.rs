@@ -262,6 +262,16 @@ impl<'a> Dp<'a> {
         self.solve_with(start_soc, settings, true)
     }
 
+    /// [`Dp::solve`] with every pass on its whole band: no tubes (see the module docs), exact
+    /// to the grid, about five times the time.
+    pub fn solve_whole_band(
+        &self,
+        start_soc: f64,
+        settings: DpSettings,
+    ) -> Result<Solution, DpError> {
+        self.solve_with(start_soc, settings, false)
+    }
+
     /// [`Dp::solve`], each pass in a tube about the trajectory of the pass before (`tube`) or
     /// on its whole band.
     fn solve_with(

@@ -33,6 +33,8 @@ pub enum DpRunError {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DpReport {
     pub soc_points: usize,
+    /// Whether every pass covered its whole SoC band (`--dp-whole-band`), not a tube.
+    pub whole_band: bool,
     /// The SoC band the grid spans (the window, or a part of it about the start SoC).
     pub band_soc_min: f64,
     pub band_soc_max: f64,
@@ -95,7 +97,7 @@ pub fn run(
     cycle: &Cycle,
     soc: f64,
     options: Options,
-    soc_points: usize,
+    (soc_points, whole_band): (usize, bool),
 ) -> Result<DpRun, DpRunError> {
     let phases = cycle.phases.len();
     let settings = |end_soc_min: f64| DpSettings {
@@ -108,7 +110,13 @@ pub fn run(
     // The DP beside its reference, the tuned charge-sustaining ECMS from the same SoC (as
     // `power` validates): independent runs, on two threads.
     let (solved, tuned) = rayon::join(
-        || dp.solve(soc, settings(soc)),
+        || {
+            if whole_band {
+                dp.solve_whole_band(soc, settings(soc))
+            } else {
+                dp.solve(soc, settings(soc))
+            }
+        },
         || charge_sustaining_run(vehicle, cycle, demand, soc, true),
     );
     let solution = solved.map_err(infeasible)?;
@@ -151,15 +159,20 @@ pub fn run(
     // allowance), against the DP allowed to end as low.
     let fuel_at_ecms_end_g = match &ecms {
         Some(e) if e.soc_final < soc => Some(
-            dp.solve_near(soc, settings(e.soc_final), &solution)
-                .map_err(infeasible)?
-                .fuel_g,
+            if whole_band {
+                dp.solve_whole_band(soc, settings(e.soc_final))
+            } else {
+                dp.solve_near(soc, settings(e.soc_final), &solution)
+            }
+            .map_err(infeasible)?
+            .fuel_g,
         ),
         Some(_) => Some(fuel_g),
         None => None,
     };
     let report = DpReport {
         soc_points,
+        whole_band,
         band_soc_min: solution.band.0,
         band_soc_max: solution.band.1,
         band_widenings: solution.widenings,

@@ -40,6 +40,8 @@ pub struct SimulateParams {
     pub allow_misses: bool,
     /// The DP's SoC grid points instead of [`DEFAULT_SOC_POINTS`].
     pub soc_points: Option<usize>,
+    /// The DP on its whole SoC bands, without tubes (`ems::dp`).
+    pub dp_whole_band: bool,
 }
 
 /// The DP's cost-to-go table of `steps` steps on `soc_points` points within
@@ -76,6 +78,11 @@ impl SimulateParams {
         }
         if !self.dp && self.soc_points.is_some() {
             return Err(ParamError("--soc-points applies to --ems dp only".into()));
+        }
+        if !self.dp && self.dp_whole_band {
+            return Err(ParamError(
+                "--dp-whole-band applies to --ems dp only".into(),
+            ));
         }
         let soc_points = self.soc_points.unwrap_or(DEFAULT_SOC_POINTS) as f64;
         let (min, max) = (MIN_SOC_POINTS as f64, MAX_SOC_POINTS as f64);
@@ -214,7 +221,14 @@ pub fn run(
             run,
             report,
             ecms_run,
-        } = dp::run(vehicle, &demand, cycle, soc, options, soc_points)?;
+        } = dp::run(
+            vehicle,
+            &demand,
+            cycle,
+            soc,
+            options,
+            (soc_points, params.dp_whole_band),
+        )?;
         return Ok(Simulation {
             input: SimulateInput {
                 ems: "dp",

@@ -360,3 +360,48 @@ fn every_ecms_decision_is_a_dp_candidate() {
         }
     }
 }
+
+#[test]
+fn dp_whole_band_is_the_dp_before_its_tubes_and_the_tubes_stay_within_0_05_percent() {
+    // The plug-in with its EM in P4 from its spec SoC on the WLTC, where the tubes move the
+    // policy: on its whole bands the DP burns what it burnt before it had tubes (1810.676 g and,
+    // to the ECMS's end SoC, 1811.434 g: e23f4d4's report), and the tubes' policy stays within
+    // 0.05 % of that (measured +0.025 %).
+    let whole = tempfile::tempdir().unwrap();
+    let args = ["simulate", "--ems", "dp", "--layout", "p4", "--quiet"];
+    let spec = crate::shipped_vehicle("p2_phev");
+    let exact = crate::run_summary(
+        &[&args[..], &["--dp-whole-band"]].concat(),
+        &spec,
+        whole.path(),
+    );
+    let exact = exact["dp"].as_table().unwrap().clone();
+    assert_eq!(exact["whole_band"].as_bool(), Some(true));
+    assert_eq!(exact["fuel_g"].as_float(), Some(1810.676));
+    assert_eq!(exact["fuel_at_ecms_end_soc_g"].as_float(), Some(1811.434));
+    let tubes = tempfile::tempdir().unwrap();
+    let tubed = crate::run_summary(&args, &spec, tubes.path());
+    let tubed = tubed["dp"].as_table().unwrap();
+    assert_eq!(tubed["whole_band"].as_bool(), Some(false));
+    let (t, e) = (
+        tubed["fuel_g"].as_float().unwrap(),
+        exact["fuel_g"].as_float().unwrap(),
+    );
+    assert!(t != e && (t / e - 1.0).abs() < 5e-4, "{t} against {e}");
+}
+
+#[test]
+fn dp_whole_band_applies_to_the_dp_only() {
+    let dir = tempfile::tempdir().unwrap();
+    Command::cargo_bin("hevsize")
+        .unwrap()
+        .args(["simulate", "--dp-whole-band", "--vehicle"])
+        .arg(crate::shipped_vehicle("p2_mhev"))
+        .arg("--out")
+        .arg(dir.path())
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains(
+            "--dp-whole-band applies to --ems dp only",
+        ));
+}
