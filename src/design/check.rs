@@ -19,7 +19,7 @@ pub struct RequirementRow {
     pub margin: f64,
     pub met: bool,
     pub binding: bool,
-    /// The requirement's step (the one the summary relaxes it by).
+    /// The requirement's step (the one the summary relaxes it by, [`relaxed`]).
     #[serde(skip)]
     pub step: f64,
 }
@@ -186,33 +186,30 @@ pub fn meets_battery_served(r: &DesignResult, l: &Limits) -> bool {
         .all(|row| row.met)
 }
 
-/// `l` with the requirement `name` relaxed by its step; `None` for one that has no step.
-pub fn relaxed(l: &Limits, name: &str) -> Option<Limits> {
-    let mut out = l.clone();
-    match name {
-        "co2_weighted_g_km_max" => {
-            out.co2_weighted_g_km_max = l.co2_weighted_g_km_max.map(|v| v + 1.0)
-        }
-        "eaer_km_min" => out.eaer_km_min = l.eaer_km_min.map(|v| v - 1.0),
+/// `l` with the requirement of `row` relaxed by the row's step (a cap raised, a floor
+/// lowered); `None` for one that has no step.
+pub fn relaxed(l: &Limits, row: &RequirementRow) -> Option<Limits> {
+    let (mut out, step) = (l.clone(), row.step);
+    let up = |v: Option<f64>| v.map(|v| v + step);
+    let down = |v: Option<f64>| v.map(|v| v - step);
+    match row.name {
+        "co2_weighted_g_km_max" => out.co2_weighted_g_km_max = up(l.co2_weighted_g_km_max),
+        "eaer_km_min" => out.eaer_km_min = down(l.eaer_km_min),
         "electric_top_speed_kmh_min" => {
-            out.electric_top_speed_kmh_min = l.electric_top_speed_kmh_min.map(|v| v - 1.0)
+            out.electric_top_speed_kmh_min = down(l.electric_top_speed_kmh_min)
         }
-        "electric_0_50_kmh_s_max" => {
-            out.electric_0_50_kmh_s_max = l.electric_0_50_kmh_s_max.map(|v| v + 0.1)
-        }
+        "electric_0_50_kmh_s_max" => out.electric_0_50_kmh_s_max = up(l.electric_0_50_kmh_s_max),
         "gradeability_30_kmh_percent_min" => {
-            out.gradeability_30_kmh_percent_min = l.gradeability_30_kmh_percent_min.map(|v| v - 1.0)
+            out.gradeability_30_kmh_percent_min = down(l.gradeability_30_kmh_percent_min)
         }
         "battery_soh_min" => {
             if let Some(s) = &mut out.battery_soh {
-                s.min -= 0.01;
+                s.min -= step;
             }
         }
-        "fuel_saving_min" => out.fuel_saving_min = l.fuel_saving_min.map(|v| v - 0.01),
-        "braking_recovery_min" => {
-            out.braking_recovery_min = l.braking_recovery_min.map(|v| v - 0.01)
-        }
-        "peak_current_a_max" => out.peak_current_a_max = l.peak_current_a_max.map(|v| v + 10.0),
+        "fuel_saving_min" => out.fuel_saving_min = down(l.fuel_saving_min),
+        "braking_recovery_min" => out.braking_recovery_min = down(l.braking_recovery_min),
+        "peak_current_a_max" => out.peak_current_a_max = up(l.peak_current_a_max),
         _ => return None,
     }
     Some(out)

@@ -146,7 +146,7 @@ pub fn run(
     let relaxations: Vec<Relaxation> = requirements
         .iter()
         .filter_map(|row| {
-            let limits = relaxed(&req.limits, row.name)?;
+            let limits = relaxed(&req.limits, row)?;
             let again = search(&mut ev, &limits);
             Some(Relaxation {
                 requirement: row.name.to_string(),

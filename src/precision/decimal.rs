@@ -10,7 +10,7 @@
 //! (near a tie, near a power of ten, very large or very small) is formatted and parsed.
 
 /// Powers of ten that an f64 holds exactly.
-const EXACT_POWERS_OF_TEN: [f64; 23] = [
+pub(super) const EXACT_POWERS_OF_TEN: [f64; 23] = [
     1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
     1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
 ];
@@ -95,9 +95,7 @@ mod tests {
     fn samples() -> impl Iterator<Item = f64> {
         let mut state: u64 = 0x2545_f491_4f6c_dd1d;
         std::iter::repeat_with(move || {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
+            state = super::super::lcg_next(state);
             let mantissa = (state >> 11) as f64 / (1u64 << 53) as f64;
             let exponent = ((state >> 3) % 40) as i32 - 20;
             let sign = if state & 1 == 0 { 1.0 } else { -1.0 };

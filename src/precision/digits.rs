@@ -11,10 +11,10 @@
 
 use std::fmt;
 
-/// Powers of ten that an f64 holds exactly, and as integers.
-const POWERS: [f64; 16] = [
-    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
-];
+use super::decimal::EXACT_POWERS_OF_TEN;
+
+/// The powers of ten up to 1e15 (f64 holds them exactly, as integers).
+const POWERS: &[f64] = EXACT_POWERS_OF_TEN.split_at(16).0;
 /// The largest product whose rounding the arithmetic decides (see the module doc).
 const LIMIT: f64 = (1u64 << 40) as f64;
 /// How near a half the fraction of a product may come before it is left to the formatting.
@@ -215,9 +215,7 @@ mod tests {
             f64::INFINITY,
         ];
         special.into_iter().chain(std::iter::repeat_with(move || {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
+            state = super::super::lcg_next(state);
             let mantissa = (state >> 11) as f64 / (1u64 << 53) as f64;
             let exponent = ((state >> 3) % 24) as i32 - 10;
             let sign = if state & 1 == 0 { 1.0 } else { -1.0 };

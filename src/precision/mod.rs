@@ -268,6 +268,15 @@ pub fn rounded<T: Serialize + ?Sized>(report: &T) -> toml::Value {
     tree
 }
 
+/// The next state of the 64-bit LCG (Knuth's MMIX constants) the precision tests draw their
+/// deterministic samples from.
+#[cfg(test)]
+fn lcg_next(state: u64) -> u64 {
+    state
+        .wrapping_mul(6_364_136_223_846_793_005)
+        .wrapping_add(1_442_695_040_888_963_407)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

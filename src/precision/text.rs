@@ -79,9 +79,7 @@ mod tests {
         ];
         let mut fast = 0;
         for _ in 0..200_000 {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
+            state = super::super::lcg_next(state);
             let mantissa = (state >> 11) as f64 / (1u64 << 53) as f64;
             let exponent = ((state >> 3) % 30) as i32 - 15;
             let sign = if state & 1 == 0 { 1.0 } else { -1.0 };

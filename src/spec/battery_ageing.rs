@@ -57,9 +57,7 @@ pub(super) fn build(c: &Ctx, a: Option<&BatteryAgeingSpec>) -> Result<AgeingPara
     let d = AgeingParams::default();
     let Some(a) = a else { return Ok(d) };
     let f = |name: &str, v: Option<f64>, default: f64, bounds: Bounds| {
-        v.map_or(Ok(default), |v| {
-            c.range(&format!("battery.ageing.{name}"), v, bounds)
-        })
+        c.range_or(&format!("battery.ageing.{name}"), v, default, bounds)
     };
     let p = AgeingParams {
         cycle_b: f("cycle_b", a.cycle_b, d.cycle_b, CYCLE_B)?,

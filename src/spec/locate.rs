@@ -126,6 +126,17 @@ impl<'a> Ctx<'a> {
         }
     }
 
+    /// An optional parameter: `v` in its physical range where given, else `default`.
+    pub(super) fn range_or(
+        &self,
+        field: &str,
+        v: Option<f64>,
+        default: f64,
+        bounds: Bounds,
+    ) -> Result<f64, SpecError> {
+        v.map_or(Ok(default), |v| self.range(field, v, bounds))
+    }
+
     /// `v` if it is a whole number in its physical range.
     pub(super) fn whole(&self, field: &str, v: f64, bounds: Bounds) -> Result<f64, SpecError> {
         self.check(

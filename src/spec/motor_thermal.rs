@@ -25,9 +25,7 @@ pub(super) fn build(c: &Ctx, t: Option<&MotorThermalSpec>) -> Result<ThermalPara
     let d = ThermalParams::default();
     let Some(t) = t else { return Ok(d) };
     let f = |name: &str, v: Option<f64>, default: f64, bounds: Bounds| {
-        v.map_or(Ok(default), |v| {
-            c.range(&format!("motor.thermal.{name}"), v, bounds)
-        })
+        c.range_or(&format!("motor.thermal.{name}"), v, default, bounds)
     };
     Ok(ThermalParams {
         overload_time_s: f(

@@ -4,41 +4,6 @@
 //! charge-depleting range.
 
 use std::fs;
-use std::path::Path;
-
-/// The shipped spec `stem` and a variant with `tables` (a `[battery.cell.tables]` section)
-/// written beside copies of the vehicles' data as `a.toml` and `b.toml` in `dir`.
-fn pair(dir: &Path, stem: &str, tables: &str) -> (std::path::PathBuf, std::path::PathBuf) {
-    let data = crate::repo_root().join("vehicles/data");
-    fs::create_dir(dir.join("data")).unwrap();
-    for e in fs::read_dir(data).unwrap() {
-        let e = e.unwrap();
-        fs::copy(e.path(), dir.join("data").join(e.file_name())).unwrap();
-    }
-    let text = fs::read_to_string(crate::shipped_vehicle(stem)).unwrap();
-    assert_eq!(text.matches("\n\n[auxiliary]").count(), 1);
-    let with = text.replacen("\n\n[auxiliary]", &format!("\n{tables}\n[auxiliary]"), 1);
-    let (a, b) = (dir.join("a.toml"), dir.join("b.toml"));
-    fs::write(&a, text).unwrap();
-    fs::write(&b, with).unwrap();
-    (a, b)
-}
-
-/// Runs `args` on a spec; returns the out dir.
-fn run(dir: &Path, spec: &Path, args: &[&str], name: &str) -> std::path::PathBuf {
-    let out = dir.join(name);
-    assert_cmd::Command::cargo_bin("hevsize")
-        .unwrap()
-        .args(args)
-        .arg("--vehicle")
-        .arg(spec)
-        .arg("--out")
-        .arg(&out)
-        .arg("--quiet")
-        .assert()
-        .success();
-    out
-}
 
 #[test]
 fn resistance_tables_equal_to_the_constants_give_the_same_bytes() {
@@ -51,7 +16,7 @@ fn resistance_tables_equal_to_the_constants_give_the_same_bytes() {
         ("p2_phev", &["capacity"][..]),
     ] {
         let dir = tempfile::tempdir().unwrap();
-        let (a, b) = pair(dir.path(), stem, tables);
+        let (a, b) = crate::spec_pair(dir.path(), stem, tables, "[auxiliary]");
         // the tables are read (not ignored): validate names them
         let shown = assert_cmd::Command::cargo_bin("hevsize")
             .unwrap()
@@ -65,8 +30,8 @@ fn resistance_tables_equal_to_the_constants_give_the_same_bytes() {
             "{shown}"
         );
         let (ra, rb) = (
-            run(dir.path(), &a, args, "a"),
-            run(dir.path(), &b, args, "b"),
+            crate::run_quietly(dir.path(), &a, args, "a"),
+            crate::run_quietly(dir.path(), &b, args, "b"),
         );
         let mut names: Vec<_> = fs::read_dir(&ra)
             .unwrap()

@@ -14,40 +14,6 @@ use hevsize::powertrain::transmission::Converter;
 
 const LOCKUP: &str = "lockup_speed_rpm = 1300.0 ";
 
-/// The shipped spec `stem` and a variant with `curves` in its `[transmission.torque_converter]`,
-/// written beside copies of the vehicles' data as `a.toml` and `b.toml` in `dir`.
-fn pair(dir: &Path, stem: &str, curves: &str) -> (std::path::PathBuf, std::path::PathBuf) {
-    let data = crate::repo_root().join("vehicles/data");
-    fs::create_dir(dir.join("data")).unwrap();
-    for e in fs::read_dir(data).unwrap() {
-        let e = e.unwrap();
-        fs::copy(e.path(), dir.join("data").join(e.file_name())).unwrap();
-    }
-    let text = fs::read_to_string(crate::shipped_vehicle(stem)).unwrap();
-    assert_eq!(text.matches("\n\n[engine]\n").count(), 1);
-    let with = text.replacen("\n\n[engine]\n", &format!("\n{curves}\n[engine]\n"), 1);
-    let (a, b) = (dir.join("a.toml"), dir.join("b.toml"));
-    fs::write(&a, text).unwrap();
-    fs::write(&b, with).unwrap();
-    (a, b)
-}
-
-/// Runs `args` on a spec; returns the out dir.
-fn run(dir: &Path, spec: &Path, args: &[&str], name: &str) -> std::path::PathBuf {
-    let out = dir.join(name);
-    assert_cmd::Command::cargo_bin("hevsize")
-        .unwrap()
-        .args(args)
-        .arg("--vehicle")
-        .arg(spec)
-        .arg("--out")
-        .arg(&out)
-        .arg("--quiet")
-        .assert()
-        .success();
-    out
-}
-
 /// Every number of two TOML values equal to `rel` (relative), strings and the rest equal.
 fn assert_close(a: &toml::Value, b: &toml::Value, rel: f64, at: &str) {
     match (a, b) {
@@ -97,10 +63,10 @@ fn a_unit_torque_ratio_and_a_stiff_capacity_factor_give_todays_coupling() {
         ("p2_phev", &["capacity"][..]),
     ] {
         let dir = tempfile::tempdir().unwrap();
-        let (a, b) = pair(dir.path(), stem, curves);
+        let (a, b) = crate::spec_pair(dir.path(), stem, curves, "[engine]\n");
         let (ra, rb) = (
-            run(dir.path(), &a, args, "a"),
-            run(dir.path(), &b, args, "b"),
+            crate::run_quietly(dir.path(), &a, args, "a"),
+            crate::run_quietly(dir.path(), &b, args, "b"),
         );
         let read = |d: &Path, n: &str| fs::read_to_string(d.join(n)).unwrap();
         let summary =

@@ -165,6 +165,53 @@ pub fn run_report(
     )
 }
 
+/// The shipped spec `stem` and a variant with `section` inserted before its `before` line (a
+/// blank line ahead of it in the spec, exactly once), written as `a.toml` and `b.toml` in `dir`
+/// beside a copy of the vehicles' data (the specs name their data files by relative paths).
+pub fn spec_pair(
+    dir: &std::path::Path,
+    stem: &str,
+    section: &str,
+    before: &str,
+) -> (std::path::PathBuf, std::path::PathBuf) {
+    use std::fs;
+    fs::create_dir(dir.join("data")).unwrap();
+    for e in fs::read_dir(repo_root().join("vehicles/data")).unwrap() {
+        let e = e.unwrap();
+        fs::copy(e.path(), dir.join("data").join(e.file_name())).unwrap();
+    }
+    let text = fs::read_to_string(shipped_vehicle(stem)).unwrap();
+    let at = format!("\n\n{before}");
+    assert_eq!(text.matches(&at).count(), 1, "{stem}: {before}");
+    let with = text.replacen(&at, &format!("\n{section}\n{before}"), 1);
+    let (a, b) = (dir.join("a.toml"), dir.join("b.toml"));
+    fs::write(&a, text).unwrap();
+    fs::write(&b, with).unwrap();
+    (a, b)
+}
+
+/// Runs `hevsize <args> --vehicle <spec> --out <dir>/<name> --quiet`; it must succeed. Returns
+/// the out dir.
+pub fn run_quietly(
+    dir: &std::path::Path,
+    spec: &std::path::Path,
+    args: &[&str],
+    name: &str,
+) -> std::path::PathBuf {
+    let out = dir.join(name);
+    assert_cmd::Command::cargo_bin("hevsize")
+        .unwrap()
+        .args(args)
+        .arg("--vehicle")
+        .arg(spec)
+        .arg("--out")
+        .arg(&out)
+        .arg("--quiet")
+        .assert()
+        .success();
+    out
+}
+
 /// The non-finite floats of a parsed report, each as `path = value`.
 pub fn non_finite_floats(report: &toml::Table) -> Vec<String> {
     fn walk(value: &toml::Value, path: &str, out: &mut Vec<String>) {
